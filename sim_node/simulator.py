@@ -25,7 +25,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from sim_node.dynamics import RigidBodyDynamics
+from sim_node.dynamics import ABA_CONVENTION, RigidBodyDynamics
 from sim_node.errors import SimConfigError, SimDivergedError, SimInputError
 from sim_node.friction import (
     Friction,
@@ -114,10 +114,10 @@ class Simulator:
         self._dynamics = RigidBodyDynamics(self.robot.model)
         self._effort: FloatArray = np.zeros(n)  # applied (saturated) effort, read by _accel
         self._effort_backup: FloatArray = np.zeros(n)
-        self._zero: FloatArray = np.zeros(n)
-        self._all_finite = np.ones(n, dtype=bool).tobytes()
+        self._shape = (n,)
+        self._all_true = np.ones(n, dtype=bool).tobytes()
         self._h = self.dt / self.substeps
-        self._integrate = INTEGRATORS[integrator]
+        self._integrate = INTEGRATORS[integrator](self._h, n).step
 
         joint_friction = JointFriction(friction, n) if friction is not None else None
         self._friction: FrictionalDynamics | None = None
@@ -141,6 +141,9 @@ class Simulator:
         self._saturation = (
             EffortSaturation(self.robot.effort_limits) if saturate_effort else None
         )
+        self._effort_bound: FloatArray = np.full(n, np.finfo(np.float64).max)
+        if self._saturation is not None:
+            self._effort_bound = np.minimum(self._saturation.limit, self._effort_bound)
         self._sensors: JointSensors | None = None
         if self.delay_steps > 0 or (position_std > 0).any() or (velocity_std > 0).any():
             self._sensors = JointSensors(position_std, velocity_std, self.delay_steps, self.seed)
@@ -157,12 +160,12 @@ class Simulator:
 
     def _frictionless_accel(self) -> Acceleration:
         """qdd = ABA(q, qd, applied effort): the hot path, one Python call into Pinocchio."""
-        aba = pin.aba
+        aba, convention = pin.aba, ABA_CONVENTION
         model, data = self._dynamics.model, self._dynamics.data
         effort = self._effort
 
         def accel(q: FloatArray, qd: FloatArray) -> FloatArray:
-            return aba(model, data, q, qd, effort)
+            return aba(model, data, q, qd, effort, convention)
 
         return accel
 
@@ -263,13 +266,13 @@ class Simulator:
         self, q: FloatArray, qd: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """The general step: ``substeps`` integration steps with friction events and stops."""
-        integrate, accel, h, stops = self._integrate, self._accel, self._h, self._stops
+        integrate, accel, stops = self._integrate, self._accel, self._stops
         events = self._friction if self._stiction else None  # stiction: modes and clamps
         a0 = self._qdd
         for _ in range(self.substeps):
             if events is not None:
                 events.begin_step(q, qd)
-            q, qd, a0 = integrate(q, qd, h, accel)
+            q, qd, a0 = integrate(q, qd, accel)
             if events is not None:
                 qd = events.end_step(q, qd)
             if stops is not None and stops.violated(q):
@@ -288,23 +291,27 @@ class Simulator:
             u_arr = np.asarray(u, dtype=np.float64)
         except (TypeError, ValueError) as exc:
             raise SimInputError(f"u: expected {self.nv} numbers [N m], got {u!r}") from exc
-        if u_arr.shape != self._zero.shape:
+        if u_arr.shape != self._shape:
             raise SimInputError(
                 f"u: expected shape ({self.nv},) (one effort per joint), got shape {u_arr.shape}"
             )
-        if np.isfinite(u_arr).tobytes() != self._all_finite:  # cheaper than .all() here
-            check_finite("u", u_arr, self.joint_names)
         effort = self._effort
         self._effort_backup[:] = effort
-        if self._saturation is not None:
-            self._saturation.saturate(u_arr, effort)
-        else:
+        # One test for the common case: |u| <= bound holds only for a finite u inside the
+        # effort limits (bound = the limit, or the largest float where nothing saturates).
+        if (np.abs(u_arr) <= self._effort_bound).tobytes() == self._all_true:
             effort[:] = u_arr
+        else:
+            check_finite("u", u_arr, self.joint_names)
+            if self._saturation is not None:
+                self._saturation.saturate(u_arr, effort)
+            else:
+                effort[:] = u_arr
 
         saved_modes = None
         if self._plain:  # frictionless, one integration step per dt: the hot path
             stops = self._stops
-            q, qd, a0 = self._integrate(self._q, self._qd, self._h, self._accel)
+            q, qd, a0 = self._integrate(self._q, self._qd, self._accel)
             if stops is not None and stops.violated(q):
                 q, qd = stops.enforce(q, qd)
         else:

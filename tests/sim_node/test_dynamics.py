@@ -52,3 +52,15 @@ def test_matrices_and_energies_match_robot_model(arm7: Any) -> None:
     assert potential == pytest.approx(arm7.potential_energy(q), rel=1e-12)
     assert dyn.energy(q, qd) == pytest.approx(kinetic + potential, rel=1e-12)
     assert kinetic == pytest.approx(0.5 * qd @ m @ qd, rel=1e-12)
+
+
+def test_aba_solves_the_equation_of_motion(arm7: Any) -> None:
+    # the WORLD-convention ABA of the simulator against M qdd + c + g = tau (CRBA and RNEA)
+    rng = np.random.default_rng(5)
+    dyn = RigidBodyDynamics(arm7.model)
+    for _ in range(20):
+        q = rng.uniform(arm7.lower_limits, arm7.upper_limits)
+        qd, tau = rng.normal(0.0, 1.0, 7), rng.normal(0.0, 5.0, 7)
+        qdd = dyn.aba(q, qd, tau)
+        lhs = arm7.mass_matrix(q) @ qdd + arm7.coriolis(q, qd) + arm7.gravity(q)
+        np.testing.assert_allclose(lhs, tau, atol=1e-9)
