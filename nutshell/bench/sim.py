@@ -7,8 +7,12 @@ no joint rests on a stop):
 
 - steps_per_s: Simulator.step calls per wall-clock second (best of several rounds);
 - rtf_at_1ms: real-time factor = steps_per_s * 1 ms (simulated seconds per wall second);
-- overhead_vs_pinocchio: our time per step / the time per step of a bare loop doing the
-  same integration with ``pinocchio.aba`` and numpy only, measured in the same run.
+- overhead_vs_pinocchio: our time per step / the time per step of the textbook loop a
+  Pinocchio user writes for the same scheme (``pinocchio.aba`` with its default arguments,
+  numpy vector operations, no checks), measured in the same run;
+- integrator_only_steps_per_s / overhead_vs_integrator_only: sim_node's integrator on its own
+  (the same arithmetic as the simulator, none of its input checks, effort saturation, joint
+  stops or divergence test), so the cost of those is visible separately.
 
 If ``mujoco`` is importable, the same URDF is stepped in MuJoCo (RK4, 1 ms, contacts and
 joint limits disabled) as the external reference: its steps/s, its speed relative to our
@@ -35,8 +39,10 @@ TARGETS = {"rk4": 50.0, "semi_implicit_euler": 150.0}  # real-time factors the i
 MAX_OVERHEAD = 2.0
 
 
-def _bare_rk4(model: Any, data: Any, q: np.ndarray, v: np.ndarray, u: np.ndarray, n: int) -> None:
-    """The same RK4 arithmetic as sim_node.integrators.rk4, inlined on pinocchio.aba."""
+def _bare_rk4(
+    model: Any, data: Any, q: np.ndarray, v: np.ndarray, u: np.ndarray, n: int
+) -> np.ndarray:
+    """The textbook RK4 (Nystrom form) on pinocchio.aba with numpy vector operations."""
     import pinocchio as pin
 
     aba, h = pin.aba, DT
@@ -52,17 +58,46 @@ def _bare_rk4(model: Any, data: Any, q: np.ndarray, v: np.ndarray, u: np.ndarray
         a123 = a1 + a23
         q = q_h + (h * h / 6.0) * a123
         v = v + (h / 6.0) * (a123 + a23 + a4)
+    return q
 
 
 def _bare_semi_implicit(
     model: Any, data: Any, q: np.ndarray, v: np.ndarray, u: np.ndarray, n: int
-) -> None:
+) -> np.ndarray:
+    """The textbook semi-implicit Euler loop on pinocchio.aba."""
     import pinocchio as pin
 
     aba, h = pin.aba, DT
     for _ in range(n):
         v = v + h * aba(model, data, q, v, u)
         q = q + h * v
+    return q
+
+
+def _integrator_only(robot: Any, integrator: str) -> Callable[[], None]:
+    """sim_node's integrator stepping arm7 on its own, with the simulator's ABA call."""
+    import pinocchio as pin
+
+    from sim_node.dynamics import ABA_CONVENTION
+    from sim_node.integrators import INTEGRATORS
+
+    model = robot.model
+    data = model.createData()
+    hold = robot.gravity(Q_START)
+    step = INTEGRATORS[integrator](DT, robot.nv).step
+    aba = pin.aba
+
+    def accel(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        qdd: np.ndarray = aba(model, data, q, v, hold, ABA_CONVENTION)
+        return qdd
+
+    def run() -> None:
+        for _ in range(STEPS // SEGMENT):
+            q, v = Q_START.copy(), np.zeros(robot.nv)
+            for _ in range(SEGMENT):
+                q, v, _a = step(q, v, accel)
+
+    return run
 
 
 def _timed(run: Callable[[], None]) -> float:
@@ -167,15 +202,21 @@ def run() -> dict[str, Any]:
     result: dict[str, Any] = {}
     for integrator in ("rk4", "semi_implicit_euler"):
         ours, bare = _ours(robot, integrator), _bare(robot, integrator)
-        ours_times, bare_times = [], []
-        for _ in range(ROUNDS):  # interleaved, so both see the same machine load
+        only = _integrator_only(robot, integrator)
+        ours_times, bare_times, only_times = [], [], []
+        for _ in range(ROUNDS):  # interleaved, so all see the same machine load
             ours_times.append(_timed(ours))
             bare_times.append(_timed(bare))
-        steps_per_s = STEPS / min(ours_times)
+            only_times.append(_timed(only))
+        best, best_bare, best_only = min(ours_times), min(bare_times), min(only_times)
+        steps_per_s = STEPS / best
         result[integrator] = {
             "steps_per_s": steps_per_s,
             "rtf_at_1ms": steps_per_s * DT,
-            "overhead_vs_pinocchio": min(ours_times) / min(bare_times),
+            "overhead_vs_pinocchio": best / best_bare,
+            "bare_pinocchio_steps_per_s": STEPS / best_bare,
+            "integrator_only_steps_per_s": STEPS / best_only,
+            "overhead_vs_integrator_only": best / best_only,
         }
     result["mujoco"], reason = _mujoco(robot, result["rk4"]["steps_per_s"])
     if reason:  # the JSON only says null; say why on stderr
@@ -187,15 +228,19 @@ def report(result: dict[str, Any]) -> str:
     """Human-readable table of :func:`run`'s result."""
     lines = [
         "sim: arm7, dt = 1 ms, u = g(q0) at q0 = [0, 0.9, 0, 0.9, 0, 0, 0], "
-        f"best of {ROUNDS} x {STEPS} steps, baseline: bare pinocchio.aba loop",
-        f"{'integrator':<22}{'steps/s':>12}{'RTF':>10}{'target':>9}{'overhead':>10}{'max':>6}",
+        f"best of {ROUNDS} x {STEPS} steps, baseline: the textbook loop on pinocchio.aba",
+        f"{'integrator':<22}{'steps/s':>12}{'RTF':>10}{'target':>9}{'overhead':>10}{'max':>6}"
+        f"{'bare steps/s':>16}{'integrator only':>17}",
     ]
     for name in ("rk4", "semi_implicit_euler"):
         r = result[name]
         ok = r["rtf_at_1ms"] >= TARGETS[name] and r["overhead_vs_pinocchio"] <= MAX_OVERHEAD
+        verdict = "ok" if ok else "MISSED"
         lines.append(
             f"{name:<22}{r['steps_per_s']:>12.0f}{r['rtf_at_1ms']:>9.1f}x{TARGETS[name]:>8.0f}x"
-            f"{r['overhead_vs_pinocchio']:>9.2f}x{MAX_OVERHEAD:>5.1f}x  {'ok' if ok else 'MISSED'}"
+            f"{r['overhead_vs_pinocchio']:>9.2f}x{MAX_OVERHEAD:>5.1f}x  {verdict:<7}"
+            f"{r['bare_pinocchio_steps_per_s']:>12.0f}{r['integrator_only_steps_per_s']:>11.0f} "
+            f"(ours {r['overhead_vs_integrator_only']:.2f}x)"
         )
     mj = result.get("mujoco")
     if mj is None:
