@@ -90,10 +90,12 @@ class FrictionalDynamics:
     instance as the integrators' acceleration function, and :meth:`end_step` on the result.
     """
 
-    def __init__(self, dynamics: RigidBodyDynamics, friction: JointFriction, effort: FloatArray):
+    def __init__(
+        self, dynamics: RigidBodyDynamics, friction: JointFriction, effort: list[FloatArray]
+    ) -> None:
         self.dynamics = dynamics
         self.friction = friction
-        self.effort = effort  # the simulator's effort buffer, updated in place [N m]
+        self._effort = effort  # the simulator's one-element cell holding the held effort [N m]
         self.modes: FloatArray = np.zeros(dynamics.nv)
         self.stuck: BoolArray = np.zeros(dynamics.nv, dtype=bool)
         self._any_stuck = False
@@ -155,7 +157,7 @@ class FrictionalDynamics:
 
     def _total_torque(self, qd: FloatArray, modes: FloatArray) -> FloatArray:
         friction = self.friction
-        return self.effort - friction.viscous * qd - friction.coulomb * modes
+        return self._effort[0] - friction.viscous * qd - friction.coulomb * modes
 
     def __call__(self, q: FloatArray, qd: FloatArray) -> FloatArray:
         """qdd [rad/s^2] at (q, qd) with the modes fixed for the current step."""

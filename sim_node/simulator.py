@@ -112,8 +112,10 @@ class Simulator:
         )
 
         self._dynamics = RigidBodyDynamics(self.robot.model)
-        self._effort: FloatArray = np.zeros(n)  # applied (saturated) effort, read by _accel
-        self._effort_backup: FloatArray = np.zeros(n)
+        # the applied (saturated) effort [N m|N], in a one-element cell that the acceleration
+        # functions read: a step puts a new array in (no copy back and forth), a discarded step
+        # puts the old one back
+        self._effort: list[FloatArray] = [np.zeros(n)]
         self._shape = (n,)
         self._all_true = np.ones(n, dtype=bool).tobytes()
         self._h = self.dt / self.substeps
@@ -165,7 +167,7 @@ class Simulator:
         effort = self._effort
 
         def accel(q: FloatArray, qd: FloatArray) -> FloatArray:
-            return aba(model, data, q, qd, effort, convention)
+            return aba(model, data, q, qd, effort[0], convention)
 
         return accel
 
@@ -208,7 +210,7 @@ class Simulator:
             )
         self._q, self._qd = q_arr, qd_arr
         self._t0, self._steps = t_value, 0
-        self._effort[:] = 0.0
+        self._effort[0] = np.zeros(n)
         if self._friction is not None:
             self._friction.reset(qd_arr)
             self._friction.begin_step(q_arr, qd_arr)
@@ -248,7 +250,7 @@ class Simulator:
     @property
     def applied_effort(self) -> FloatArray:
         """Effort of the last step after saturation [N m|N] (copy; 0 after reset)."""
-        return self._effort.copy()
+        return self._effort[0].copy()
 
     def measure(self) -> tuple[FloatArray, FloatArray]:
         """(q_meas, qd_meas): the state with measurement noise and delay as configured."""
@@ -288,25 +290,22 @@ class Simulator:
         produced a non-finite state); in both cases the state is left untouched.
         """
         try:
-            u_arr = np.asarray(u, dtype=np.float64)
+            effort = np.array(u, dtype=np.float64)  # a copy: the caller may reuse u
         except (TypeError, ValueError) as exc:
             raise SimInputError(f"u: expected {self.nv} numbers [N m], got {u!r}") from exc
-        if u_arr.shape != self._shape:
+        if effort.shape != self._shape:
             raise SimInputError(
-                f"u: expected shape ({self.nv},) (one effort per joint), got shape {u_arr.shape}"
+                f"u: expected shape ({self.nv},) (one effort per joint), got shape {effort.shape}"
             )
-        effort = self._effort
-        self._effort_backup[:] = effort
         # One test for the common case: |u| <= bound holds only for a finite u inside the
         # effort limits (bound = the limit, or the largest float where nothing saturates).
-        if (np.abs(u_arr) <= self._effort_bound).tobytes() == self._all_true:
-            effort[:] = u_arr
-        else:
-            check_finite("u", u_arr, self.joint_names)
+        if (np.abs(effort) <= self._effort_bound).tobytes() != self._all_true:
+            check_finite("u", effort, self.joint_names)
             if self._saturation is not None:
-                self._saturation.saturate(u_arr, effort)
-            else:
-                effort[:] = u_arr
+                self._saturation.saturate(effort, effort)
+        cell = self._effort
+        previous = cell[0]
+        cell[0] = effort
 
         saved_modes = None
         if self._plain:  # frictionless, one integration step per dt: the hot path
@@ -321,11 +320,12 @@ class Simulator:
         # q . qd is non-finite if any entry of q or qd is (inf * 0 = nan); one dot instead of
         # two isfinite checks. It also rejects a finite but absurd state with |q . qd| > 1e308.
         if not math.isfinite(q.dot(qd)):
-            effort[:] = self._effort_backup
+            cell[0] = previous
             if self._friction is not None and saved_modes is not None:
                 self._friction.set_modes(saved_modes)
             raise SimDivergedError(
-                f"step at t = {self.t} s produced a non-finite state (q = {q}, qd = {qd}); "
+                f"step at t = {self.t} s produced a non-finite state (q = {q.tolist()}, "
+                f"qd = {qd.tolist()}); "
                 "step discarded — the effort or the time step is too large"
             )
         self._q, self._qd, self._qdd = q, qd, a0

@@ -317,3 +317,41 @@ def test_diverged_step_discarded(arm7: Any) -> None:
     assert np.all(np.isfinite(sim.q)) and np.all(np.isfinite(sim.qd))
     assert np.array_equal(sim.q, q) and np.array_equal(sim.qd, qd)
     assert np.array_equal(sim.applied_effort, effort) and sim.steps == steps
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        {},
+        {"integrator": "semi_implicit_euler"},
+        {"substeps": 3},
+        {"friction": Friction(viscous=0.01, coulomb=0.2, breakaway=0.5)},
+    ],
+)
+def test_diverged_step_restores_the_applied_effort(arm7: Any, options: dict[str, Any]) -> None:
+    sim = Simulator(arm7, saturate_effort=False, position_limits=False, **options)
+    sim.reset(Q_SWING)
+    sim.step(np.ones(7))
+    q, qd, qdd, steps = sim.q, sim.qd, sim.qdd, sim.steps
+    with pytest.raises(SimDivergedError, match=r"non-finite state .* step discarded"):
+        sim.step(np.full(7, 1e300))  # overflows in the first step
+    assert np.array_equal(sim.applied_effort, np.ones(7))
+    assert np.array_equal(sim.q, q) and np.array_equal(sim.qd, qd)
+    assert np.array_equal(sim.qdd, qdd) and sim.steps == steps
+    sim.step(np.ones(7))  # and the simulator goes on from the kept state
+    assert sim.steps == steps + 1 and np.all(np.isfinite(sim.q))
+
+
+def test_applied_effort_is_not_the_callers_array(arm7: Any) -> None:
+    # the simulator keeps its own copy of u: a caller reusing its buffer changes nothing
+    sim, twin = Simulator(arm7), Simulator(arm7)
+    sim.reset(Q_SWING)
+    twin.reset(Q_SWING)
+    u = np.full(7, 0.5)
+    for _ in range(20):
+        sim.step(u)
+        twin.step(np.full(7, 0.5))
+        u[:] = 1e9  # scribble over the buffer after each step ...
+        assert np.array_equal(sim.applied_effort, np.full(7, 0.5))
+        u[:] = 0.5  # ... and refill it, as a control loop reusing one array does
+    assert np.array_equal(sim.q, twin.q) and np.array_equal(sim.qd, twin.qd)
