@@ -328,6 +328,7 @@ def test_diverged_step_discarded(arm7: Any) -> None:
         {"friction": Friction(viscous=0.01, coulomb=0.2, breakaway=0.5)},
     ],
 )
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")  # the state blows up
 def test_diverged_step_restores_the_applied_effort(arm7: Any, options: dict[str, Any]) -> None:
     sim = Simulator(arm7, saturate_effort=False, position_limits=False, **options)
     sim.reset(Q_SWING)
