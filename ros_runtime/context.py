@@ -66,8 +66,15 @@ class Context:
         return self._initialized and not self._shutdown_requested
 
     def dds(self) -> DdsParticipant:
-        """The context's DDS participant (created on first use)."""
+        """The context's DDS participant (created on first use).
+
+        Between a shutdown request (a signal) and ``shutdown()`` the participant stays usable,
+        so that a callback that was running when SIGINT arrived finishes normally; only a new
+        participant is refused then.
+        """
         with self._lock:
+            if self._dds is not None and self._initialized:
+                return self._dds
             if not self.ok():
                 raise NotInitializedError(
                     "the context is not initialized or already shut down: call init() first"

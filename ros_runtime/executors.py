@@ -135,6 +135,8 @@ class SingleThreadedExecutor:
         handled = 0
         for node in self._live_nodes():
             for subscription in list(node.subscriptions):
+                if not self._running():  # a signal or shutdown(): run no further callback
+                    return handled
                 while True:
                     taken = subscription.take_and_dispatch(TAKE_BATCH)
                     handled += taken
@@ -145,6 +147,8 @@ class SingleThreadedExecutor:
                     return handled
         for node in self._live_nodes():
             for timer in list(node.timers):
+                if not self._running():
+                    return handled
                 if timer.is_ready():
                     timer.call()
                     handled += 1

@@ -89,3 +89,36 @@ def test_spin_after_shutdown_returns_and_before_init_raises(ros_domain_id: int) 
     executor.spin_once(timeout_sec=5.0)
     assert time.monotonic() - start < 1.0
     ctx.shutdown()
+
+
+@pytest.mark.dds
+@pytest.mark.timeout(60)
+def test_a_signal_during_a_callback_lets_it_finish_and_runs_no_further_callback(
+    context: Any,
+) -> None:
+    # SIGINT marks the context as shutting down between two bytecodes, possibly inside a
+    # callback: that callback must still reach the graph (the recorder's discovery timer once
+    # died here), and the executor must return without running the next due timer
+    node = Node("interrupted", context=context)
+    seen: list[Any] = []
+
+    def first() -> None:
+        context.request_shutdown()  # what the SIGINT handler does
+        seen.append(node.get_topic_names_and_types())
+
+    timers = [
+        node.create_timer(0.001, first),
+        node.create_timer(0.001, lambda: seen.append("second ran")),
+    ]
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    deadline = time.monotonic() + 5.0
+    while not all(t.is_ready() for t in timers):  # both due before spinning starts
+        assert time.monotonic() < deadline
+    executor.spin()
+    assert len(seen) == 1 and isinstance(seen[0], list)
+    from ros_runtime.errors import NotInitializedError
+
+    context.shutdown()
+    with pytest.raises(NotInitializedError, match="not initialized or already shut down"):
+        context.dds()
