@@ -73,7 +73,7 @@ class Context:
         participant is refused then.
         """
         with self._lock:
-            if self._dds is not None and self._initialized:
+            if self._dds is not None:  # exists only from first use after init() to shutdown()
                 return self._dds
             if not self.ok():
                 raise NotInitializedError(
