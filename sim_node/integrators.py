@@ -36,12 +36,16 @@ class Integrator(Protocol):
     def step(self, q: FloatArray, qd: FloatArray, accel: Acceleration) -> State: ...
 
 
-class ExplicitEuler:
-    """Explicit (forward) Euler with step h [s]: q' = q + h qd, qd' = qd + h f(q, qd)."""
+class _EulerScheme:
+    """Shared set-up of the two first-order schemes: the step h [s], also as an (n,) array."""
 
     def __init__(self, h: float, n: int) -> None:
         self.h = h
         self._h = np.full(n, h)  # array * array skips numpy's scalar conversion (~0.15 us)
+
+
+class ExplicitEuler(_EulerScheme):
+    """Explicit (forward) Euler with step h [s]: q' = q + h qd, qd' = qd + h f(q, qd)."""
 
     def step(self, q: FloatArray, qd: FloatArray, accel: Acceleration) -> State:
         h = self._h
@@ -49,12 +53,8 @@ class ExplicitEuler:
         return q + h * qd, qd + h * a0, a0
 
 
-class SemiImplicitEuler:
+class SemiImplicitEuler(_EulerScheme):
     """Semi-implicit (symplectic) Euler with step h [s]: velocity first, then position with it."""
-
-    def __init__(self, h: float, n: int) -> None:
-        self.h = h
-        self._h = np.full(n, h)
 
     def step(self, q: FloatArray, qd: FloatArray, accel: Acceleration) -> State:
         h = self._h
