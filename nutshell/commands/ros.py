@@ -419,15 +419,21 @@ def _topic_pub(args: argparse.Namespace) -> int:
                 return 0
         print("publisher: beginning loop", flush=True)
         sent = [0]
+        timers: list[Any] = []
 
         def publish() -> None:
+            if times and sent[0] >= times:  # a timer call already queued after the last one
+                return
             sent[0] += 1
             print(f"publishing #{sent[0]}: {pkg}.msg.{msg!r}", flush=True)
             pub.publish(msg)
+            if times and sent[0] >= times:
+                for timer in timers:
+                    timer.cancel()
 
         publish()
         if times != 1:
-            s.node.create_timer(1.0 / args.rate if args.rate > 0 else 0.0, publish)
+            timers.append(s.node.create_timer(1.0 / args.rate if args.rate > 0 else 0.0, publish))
             s.spin_until(lambda: bool(times) and sent[0] >= times, None)
         if s.ctx.ok():
             pub.wait_for_all_acked(timeout_sec=2.0)

@@ -7,6 +7,7 @@ import os
 import re
 import subprocess
 import sys
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -79,14 +80,22 @@ def test_echo_once_json_and_hz_on_a_best_effort_publisher(peer: Any) -> None:
 
 
 @pytest.mark.dds
-@pytest.mark.timeout(60)
-def test_pub_times_waits_for_the_subscription_and_delivers_every_message(context: Any) -> None:
+@pytest.mark.timeout(90)
+@pytest.mark.parametrize(
+    ("times", "rate"), [(1, 10.0), (3, 20.0), (300, 100.0), (1000, 1000.0)]
+)
+def test_pub_times_publishes_exactly_n_and_delivers_every_message(
+    context: Any, tmp_path: Path, times: int, rate: float
+) -> None:
+    """As ``ros2 topic pub --times N``: N messages, no timer call after the last (issue 13:
+    ``--times 300 --rate 100`` published 311)."""
     from ros_runtime import msg as m
     from ros_runtime.node import Node
+    from ros_runtime.qos import QoSProfile
 
     node = Node("cli_listener", context=context)
     got: list[Any] = []
-    node.create_subscription(m.JointState, "/cli_in", got.append, 10)
+    node.create_subscription(m.JointState, "/cli_in", got.append, QoSProfile(depth=2000))
     proc = subprocess.Popen(
         [
             sys.executable,
@@ -98,27 +107,34 @@ def test_pub_times_waits_for_the_subscription_and_delivers_every_message(context
             "sensor_msgs/msg/JointState",
             "{name: [j1, j2], position: [0.5, -1]}",
             "--times",
-            "3",
+            str(times),
             "--rate",
-            "20",
+            str(rate),
+            "--qos-depth",
+            "2000",
         ],
         cwd=REPO,
         env=dict(os.environ),
-        stdout=subprocess.PIPE,
+        stdout=(tmp_path / "out").open("w"),  # a file: N lines would fill a pipe nobody reads
         stderr=subprocess.PIPE,
         text=True,
     )
     try:
-        assert spin_until(context, [node], lambda: len(got) >= 3, 20)
-        out, err = proc.communicate(timeout=20)
+        assert spin_until(context, [node], lambda: len(got) >= times, 60), len(got)
+        _, err = proc.communicate(timeout=30)
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
     assert proc.returncode == 0, err
-    assert [list(g.name) for g in got] == [["j1", "j2"]] * 3
-    assert [list(g.position) for g in got] == [[0.5, -1.0]] * 3
-    assert "publishing #3: sensor_msgs.msg.JointState(" in out
+    out = (tmp_path / "out").read_text()
+    announced = re.findall(r"^publishing #(\d+): sensor_msgs\.msg\.JointState\(", out, re.M)
+    assert [int(n) for n in announced] == list(range(1, times + 1))
+    # the publisher has exited after every sample was acknowledged: a further take finds none
+    spin_until(context, [node], lambda: len(got) > times, 0.2)
+    assert len(got) == times
+    assert [list(g.name) for g in got[:3]] == [["j1", "j2"]] * min(times, 3)
+    assert [list(g.position) for g in got[:3]] == [[0.5, -1.0]] * min(times, 3)
 
 
 def test_pub_rejects_bad_input_before_touching_dds() -> None:
