@@ -7,8 +7,6 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from bags.errors import BagError
-from bags.metadata import load_metadata
 from bags.reader import BagReader
 
 
@@ -44,19 +42,13 @@ class BagInfo:
 def bag_info(path: str | os.PathLike[str]) -> BagInfo:
     """Read a bag's summary (no message is decoded)."""
     with BagReader(path) as r:
-        distro = str((r.metadata or {}).get("ros_distro", ""))
-        if not distro:
-            try:
-                distro = str(load_metadata(r.serialized_metadata).get("ros_distro", ""))
-            except BagError:
-                distro = ""
         compression = sorted({c for f in r.files for c in f.compression})
         return BagInfo(
             path=Path(path),
             files=[f.path.name for f in r.files],
             size_bytes=sum(f.size for f in r.files),
             storage_id="mcap",
-            ros_distro=distro,
+            ros_distro=r.ros_distro,
             start_ns=r.start_ns,
             end_ns=r.end_ns,
             message_count=r.message_count,

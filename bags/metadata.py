@@ -1,8 +1,19 @@
-"""rosbag2 metadata: QoS profile strings and ``metadata.yaml`` version 9.
+"""rosbag2 metadata (version 9): the BagMetadata document, QoS profile strings, their YAML.
 
-``metadata.yaml`` carries every key rosbag2's ``yaml.hpp`` requires for version 9 (see the
-example in ROS2_WIRE.md section 5); the same YAML text is stored in the MCAP ``rosbag2``
-metadata record under ``serialized_metadata``.
+One document, two places, as rosbag2 0.26 (Jazzy) writes them:
+
+* ``metadata.yaml`` holds it under the key ``rosbag2_bagfile_information``
+  (``MetadataIo::write_metadata`` in rosbag2_storage/src/rosbag2_storage/metadata_io.cpp);
+* the MCAP file holds it *bare* in a Metadata record named ``rosbag2`` with the single key
+  ``serialized_metadata`` (``MCAPStorage::update_metadata`` in
+  rosbag2_storage_mcap/src/mcap_storage.cpp). The reader side there (``read_metadata``) decodes
+  the text directly as a BagMetadata, so a wrapped document fails with
+  ``invalid node; first invalid key: "version"``.
+
+The document's keys, their order and nesting are those of ``YAML::convert<BagMetadata>::encode``
+(rosbag2_storage/include/rosbag2_storage/yaml.hpp); the text is laid out in yaml-cpp's block
+style (sequences indented under their key, ``~`` for null, ``""`` for quoted strings, no final
+newline), which any YAML parser reads as the same document.
 """
 
 from __future__ import annotations
@@ -17,6 +28,10 @@ from bags.errors import BagFormatError
 METADATA_VERSION = 9
 STORAGE_IDENTIFIER = "mcap"
 ROS_DISTRO = "jazzy"
+METADATA_FILE_KEY = "rosbag2_bagfile_information"  # the one key of metadata.yaml
+MCAP_RECORD_NAME = "rosbag2"  # name of the MCAP Metadata record
+SERIALIZED_METADATA_KEY = "serialized_metadata"  # its key holding the bare document (Jazzy)
+ROS_DISTRO_KEY = "ROS_DISTRO"  # its only key in bags from Humble and Iron
 INFINITE_SEC = 9223372036
 INFINITE_NSEC = 854775807
 
@@ -101,8 +116,12 @@ LATCHED_QOS = QosProfile(depth=1, durability="transient_local")
 
 
 def qos_profiles_yaml(profiles: list[QosProfile]) -> str:
-    """The ``offered_qos_profiles`` channel-metadata string: a YAML list of profiles."""
-    return str(yaml.safe_dump([p.to_dict() for p in profiles], sort_keys=False))
+    """The ``offered_qos_profiles`` channel-metadata string: a YAML list of profiles.
+
+    What ``serialize_rclcpp_qos_vector`` (rosbag2_storage/src/rosbag2_storage/qos.cpp)
+    stores: ``YAML::Dump`` of the list of version-9 profile mappings.
+    """
+    return _dump([p.to_dict() for p in profiles])
 
 
 def parse_qos_profiles(text: str) -> list[QosProfile]:
@@ -142,56 +161,96 @@ class FileInfo:
 def bag_metadata(
     topics: list[TopicInfo], files: list[FileInfo], compression: str = ""
 ) -> dict[str, Any]:
-    """The ``rosbag2_bagfile_information`` document (version 9) of a bag.
+    """The BagMetadata document (version 9) of a bag, bare (without the metadata.yaml key).
+
+    Keys in the order of ``YAML::convert<BagMetadata>::encode`` (rosbag2_storage yaml.hpp);
+    ``bag_size`` and a topic's ``id`` are never serialized there, so they are not here.
 
     ``compression`` is the MCAP chunk compression; metadata ``compression_format`` stays
     empty because chunk compression is internal to the MCAP storage (rosbag2 writes its own
     ``compression_format`` only for file/message compression, which readers must undo).
+    A bag without messages has start 0 and duration 0 (rosbag2 itself would write the
+    largest int64 as the start of an empty bag).
     """
     del compression  # chunk compression is inside the MCAP file, not a rosbag2 compression mode
     start = min((f.starting_time_ns for f in files if f.message_count), default=0)
     end = max((f.starting_time_ns + f.duration_ns for f in files if f.message_count), default=0)
     return {
-        "rosbag2_bagfile_information": {
-            "version": METADATA_VERSION,
-            "storage_identifier": STORAGE_IDENTIFIER,
-            "duration": {"nanoseconds": int(end - start)},
-            "starting_time": {"nanoseconds_since_epoch": int(start)},
-            "message_count": int(sum(f.message_count for f in files)),
-            "topics_with_message_count": [
-                {
-                    "topic_metadata": {
-                        "name": t.name,
-                        "type": t.type,
-                        "serialization_format": "cdr",
-                        "offered_qos_profiles": [q.to_dict() for q in t.qos],
-                        "type_description_hash": t.type_hash,
-                    },
-                    "message_count": int(t.message_count),
-                }
-                for t in topics
-            ],
-            "compression_format": "",
-            "compression_mode": "",
-            "relative_file_paths": [f.path for f in files],
-            "files": [
-                {
-                    "path": f.path,
-                    "starting_time": {"nanoseconds_since_epoch": int(f.starting_time_ns)},
-                    "duration": {"nanoseconds": int(f.duration_ns)},
-                    "message_count": int(f.message_count),
-                }
-                for f in files
-            ],
-            "custom_data": None,
-            "ros_distro": ROS_DISTRO,
-        }
+        "version": METADATA_VERSION,
+        "storage_identifier": STORAGE_IDENTIFIER,
+        "duration": {"nanoseconds": int(end - start)},
+        "starting_time": {"nanoseconds_since_epoch": int(start)},
+        "message_count": int(sum(f.message_count for f in files)),
+        "topics_with_message_count": [
+            {
+                "topic_metadata": {
+                    "name": t.name,
+                    "type": t.type,
+                    "serialization_format": "cdr",
+                    "offered_qos_profiles": [q.to_dict() for q in t.qos],
+                    "type_description_hash": t.type_hash,
+                },
+                "message_count": int(t.message_count),
+            }
+            for t in topics
+        ],
+        "compression_format": "",
+        "compression_mode": "",
+        "relative_file_paths": [f.path for f in files],
+        "files": [
+            {
+                "path": f.path,
+                "starting_time": {"nanoseconds_since_epoch": int(f.starting_time_ns)},
+                "duration": {"nanoseconds": int(f.duration_ns)},
+                "message_count": int(f.message_count),
+            }
+            for f in files
+        ],
+        "custom_data": None,  # rosbag2 encodes an empty custom_data map as null
+        "ros_distro": ROS_DISTRO,
     }
 
 
-def metadata_yaml(document: dict[str, Any]) -> str:
-    """YAML text of a metadata document (key order kept)."""
-    return str(yaml.safe_dump(document, sort_keys=False, default_flow_style=None))
+class _Rosbag2Dumper(yaml.SafeDumper):  # type: ignore[misc]  # yaml has no stubs here
+    """PyYAML laid out like yaml-cpp's emitter: indented block sequences, ``~``, ``""``."""
+
+    def increase_indent(self, flow: bool = False, indentless: bool = False) -> None:
+        super().increase_indent(flow, False)
+
+    def choose_scalar_style(self) -> str:
+        style = str(super().choose_scalar_style())
+        return '"' if style == "'" else style
+
+
+def _represent_none(dumper: yaml.SafeDumper, _value: None) -> yaml.ScalarNode:
+    return dumper.represent_scalar("tag:yaml.org,2002:null", "~")
+
+
+_Rosbag2Dumper.add_representer(type(None), _represent_none)
+
+
+def _dump(data: Any) -> str:
+    text = yaml.dump(data, Dumper=_Rosbag2Dumper, sort_keys=False, default_flow_style=False)
+    return str(text).rstrip("\n")
+
+
+def metadata_file_yaml(document: dict[str, Any]) -> str:
+    """The text of ``metadata.yaml``: the document under ``rosbag2_bagfile_information``."""
+    return _dump({METADATA_FILE_KEY: document}) + "\n"
+
+
+def serialized_metadata(document: dict[str, Any]) -> str:
+    """The ``serialized_metadata`` text of the MCAP ``rosbag2`` record: the bare document."""
+    return _dump(document)
+
+
+def mcap_metadata_record(document: dict[str, Any]) -> tuple[str, dict[str, str]]:
+    """Name and key/value map of the MCAP Metadata record rosbag2_storage_mcap writes.
+
+    ``MCAPStorage::update_metadata`` (Jazzy): name ``rosbag2``, the one key
+    ``serialized_metadata``; no ``ROS_DISTRO`` key (the distro is inside the document).
+    """
+    return MCAP_RECORD_NAME, {SERIALIZED_METADATA_KEY: serialized_metadata(document)}
 
 
 def load_metadata(text: str) -> dict[str, Any]:
@@ -206,3 +265,22 @@ def load_metadata(text: str) -> dict[str, Any]:
     if not isinstance(info, dict):
         raise BagFormatError("metadata.yaml: 'rosbag2_bagfile_information' is not a mapping")
     return info
+
+
+def load_serialized_metadata(text: str) -> dict[str, Any]:
+    """Parse the ``serialized_metadata`` text of an MCAP ``rosbag2`` record.
+
+    Returns the BagMetadata mapping. Accepts the bare document rosbag2 (Jazzy) and we write,
+    and the form our writer used before, wrapped in ``rosbag2_bagfile_information``.
+    """
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise BagFormatError(f"serialized_metadata is not YAML: {exc}") from exc
+    if isinstance(data, dict) and set(data) == {METADATA_FILE_KEY}:
+        data = data[METADATA_FILE_KEY]
+    if not isinstance(data, dict) or "version" not in data:
+        raise BagFormatError(
+            f"serialized_metadata is not a rosbag2 BagMetadata document: {text[:80]!r}"
+        )
+    return data

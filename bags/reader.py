@@ -26,7 +26,15 @@ from bags.errors import (
     BagIncompleteError,
     BagTopicError,
 )
-from bags.metadata import QosProfile, load_metadata, parse_qos_profiles
+from bags.metadata import (
+    MCAP_RECORD_NAME,
+    ROS_DISTRO_KEY,
+    SERIALIZED_METADATA_KEY,
+    QosProfile,
+    load_metadata,
+    load_serialized_metadata,
+    parse_qos_profiles,
+)
 from bags.schema import register_schema, typestore
 
 _FOOTER_SIZE = 9 + 20
@@ -184,14 +192,18 @@ class _McapFile:
         self._read_metadata_records(metadata_indexes)
 
     def _read_metadata_records(self, indexes: list[tuple[int, int]]) -> None:
-        """The metadata records the summary indexes (for rosbag2 the last one wins)."""
+        """The metadata records the summary indexes, merged by name, later values winning.
+
+        rosbag2 reads every ``rosbag2`` record in this way (``MCAPStorage::read_metadata``):
+        the one written at close overrides the one written at open.
+        """
         for offset, length in indexes:
             raw = self._read_at(offset, length)
             op, size = _HEAD.unpack_from(raw)
             if op != mf.OP_METADATA or size != length - 9:
                 raise BagFormatError(f"{self.where}: metadata index points at no metadata record")
             name, mapping = mf.parse_metadata(raw[9:], self.where)
-            self.metadata[name] = mapping
+            self.metadata.setdefault(name, {}).update(mapping)
 
     def _scan_all(self) -> None:
         """No usable summary: learn everything from one pass over the records."""
@@ -207,7 +219,7 @@ class _McapFile:
                 self.channels[ch.id] = ch
             elif rec.opcode == mf.OP_METADATA:
                 name, mapping = mf.parse_metadata(rec.body, self.where)
-                self.metadata[name] = mapping
+                self.metadata.setdefault(name, {}).update(mapping)
             elif rec.opcode in (mf.OP_CHUNK, mf.OP_MESSAGE):
                 if rec.opcode == mf.OP_CHUNK:
                     s.chunk_count += 1
@@ -459,9 +471,42 @@ class BagReader:
     def serialized_metadata(self) -> str:
         """The YAML of the last ``rosbag2`` metadata record in the files ('' if none)."""
         for f in reversed(self._files):
-            text = f.metadata.get("rosbag2", {}).get("serialized_metadata", "")
+            text = f.metadata.get(MCAP_RECORD_NAME, {}).get(SERIALIZED_METADATA_KEY, "")
             if text:
                 return text
+        return ""
+
+    @property
+    def storage_metadata(self) -> dict[str, Any] | None:
+        """The BagMetadata document of the last ``rosbag2`` record (None if there is none).
+
+        Bare, as rosbag2 (Jazzy) and we write it, or wrapped in ``rosbag2_bagfile_information``
+        as our writer did before; Humble and Iron bags have no document (None). Raises
+        BagFormatError when the record's text is not such a document.
+        """
+        text = self.serialized_metadata
+        return load_serialized_metadata(text) if text else None
+
+    @property
+    def ros_distro(self) -> str:
+        """The recording's ROS distro ('' if unknown).
+
+        From ``metadata.yaml``, else from the MCAP ``rosbag2`` record: the document's
+        ``ros_distro``, or the ``ROS_DISTRO`` key of Humble and Iron bags.
+        """
+        distro = str((self.metadata or {}).get("ros_distro") or "")
+        if distro:
+            return distro
+        try:
+            distro = str((self.storage_metadata or {}).get("ros_distro") or "")
+        except BagFormatError:
+            distro = ""
+        if distro:
+            return distro
+        for f in reversed(self._files):
+            distro = f.metadata.get(MCAP_RECORD_NAME, {}).get(ROS_DISTRO_KEY, "")
+            if distro:
+                return distro
         return ""
 
     def topic(self, name: str) -> TopicSummary:

@@ -4,8 +4,10 @@ The writer stores the CDR bytes it is given, unchanged (no decoding), in chunks 
 zstd (default) or lz4. A chunk is closed when it holds ``chunk_size`` bytes or spans
 ``max_chunk_duration`` seconds of log time (or has been open that long on the wall clock), and
 every closed chunk is handed to the operating system at once, so a writer killed with SIGKILL
-loses at most the open chunk. ``close()`` writes the ``rosbag2`` metadata record, the summary
-(schemas, channels, statistics, chunk and metadata indexes), the footer and ``metadata.yaml``.
+loses at most the open chunk. As with rosbag2's SequentialWriter, the ``rosbag2`` metadata record
+(the bare BagMetadata document, ``bags.metadata``) is written once at open and once more by
+``close()``, followed by the summary (schemas, channels, statistics, chunk and metadata indexes),
+the footer and ``metadata.yaml``.
 """
 
 from __future__ import annotations
@@ -26,7 +28,8 @@ from bags.metadata import (
     QosProfile,
     TopicInfo,
     bag_metadata,
-    metadata_yaml,
+    mcap_metadata_record,
+    metadata_file_yaml,
     qos_profiles_yaml,
 )
 from bags.options import COMPRESSIONS, DEFAULT_CHUNK_SIZE, DEFAULT_MAX_CHUNK_DURATION
@@ -289,7 +292,7 @@ class BagWriter:
         self._stream.close()
         self.closed = True
         tmp = self.path / "metadata.yaml.tmp"
-        tmp.write_text(metadata_yaml(self.metadata()))
+        tmp.write_text(metadata_file_yaml(self.metadata()))
         os.replace(tmp, self.path / "metadata.yaml")
 
     def abort(self) -> None:
@@ -299,7 +302,7 @@ class BagWriter:
             self.closed = True
 
     def metadata(self) -> dict[str, object]:
-        """The rosbag2 metadata document of what has been written so far."""
+        """The rosbag2 BagMetadata document (bare) of what has been written so far."""
         firsts = [t.first_ns for t in self._topics.values() if t.info.message_count]
         lasts = [t.last_ns for t in self._topics.values() if t.info.message_count]
         start = min(firsts, default=0)
@@ -343,8 +346,14 @@ class BagWriter:
         ch.size += len(rec)
 
     def _write_metadata_record(self) -> None:
-        rec = mf.metadata_record("rosbag2", {"serialized_metadata": metadata_yaml(self.metadata())})
-        self._metadata_indexes.append(mf.metadata_index_record(self._offset, len(rec), "rosbag2"))
+        """The ``rosbag2`` record, as rosbag2's SequentialWriter has it written at open and close.
+
+        The only place a bag's MCAP metadata record is made (the recorder, ``recover`` and the
+        demo all write through BagWriter).
+        """
+        name, mapping = mcap_metadata_record(self.metadata())
+        rec = mf.metadata_record(name, mapping)
+        self._metadata_indexes.append(mf.metadata_index_record(self._offset, len(rec), name))
         self._emit(rec)
         self._stats.metadata_count += 1
 

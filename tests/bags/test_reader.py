@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import shutil
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 from mcap.reader import make_reader
+from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
@@ -19,7 +21,13 @@ from bags.errors import (
     BagTopicError,
 )
 from bags.reader import BagReader
-from tests.bags.synthetic import JOINT_STATE, T0_NS, joint_state, write_joint_state_bag
+from tests.bags.synthetic import (
+    JOINT_STATE,
+    T0_NS,
+    joint_state,
+    string_msg,
+    write_joint_state_bag,
+)
 
 
 def test_reads_back_every_message_with_both_times(tmp_path: Path) -> None:
@@ -119,3 +127,165 @@ def test_missing_file_and_not_a_bag(tmp_path: Path) -> None:
     (bag / "b_0.mcap").unlink()
     with pytest.raises(BagError, match="missing"):
         BagReader(bag)
+
+
+FIXTURES = Path(__file__).resolve().parent / "data"
+
+
+def test_reads_a_bag_from_before_the_metadata_record_fix(tmp_path: Path) -> None:
+    """Our bags whose rosbag2 record still wraps the document in rosbag2_bagfile_information."""
+    bag = tmp_path / "pre_fix_bag"
+    shutil.copytree(FIXTURES / "pre_fix_bag", bag)
+    with open(bag / "pre_fix_bag_0.mcap", "rb") as f:  # it really has the old wrapped form
+        old = [m for m in make_reader(f).iter_metadata() if m.name == "rosbag2"][-1]
+    assert old.metadata["serialized_metadata"].startswith("rosbag2_bagfile_information:")
+    expected = write_joint_state_bag(tmp_path / "same", 5)  # what made the fixture
+    for target in (bag, bag / "pre_fix_bag_0.mcap"):
+        with BagReader(target) as r:
+            assert [m.data for m in r.messages()] == expected
+            assert r.topic("/joint_states").qos[0].depth == 10
+            meta = r.storage_metadata
+            assert meta is not None and meta["message_count"] == 5
+            assert r.ros_distro == "jazzy"
+    with AnyReader([bag]) as reader:
+        assert [bytes(raw) for _, _, raw in reader.messages()] == expected
+
+
+# A Jazzy `ros2 bag record` bag as rosbag2 0.26 writes it (rosbag2_storage_mcap: no chunk
+# compression by default; serialized_metadata and metadata.yaml laid out by yaml-cpp), made
+# here with the mcap library's writer: the record at open (no message yet: start INT64_MAX)...
+RECORD_AT_OPEN = """version: 9
+storage_identifier: mcap
+duration:
+  nanoseconds: 0
+starting_time:
+  nanoseconds_since_epoch: 9223372036854775807
+message_count: 0
+topics_with_message_count:
+  []
+compression_format: ""
+compression_mode: ""
+relative_file_paths:
+  - rec_0.mcap
+files:
+  - path: rec_0.mcap
+    starting_time:
+      nanoseconds_since_epoch: 9223372036854775807
+    duration:
+      nanoseconds: 0
+    message_count: 0
+custom_data: ~
+ros_distro: jazzy"""
+CHATTER_QOS = """- history: keep_last
+  depth: 7
+  reliability: best_effort
+  durability: volatile
+  deadline:
+    sec: 9223372036
+    nsec: 854775807
+  lifespan:
+    sec: 9223372036
+    nsec: 854775807
+  liveliness: automatic
+  liveliness_lease_duration:
+    sec: 9223372036
+    nsec: 854775807
+  avoid_ros_namespace_conventions: false"""
+STRING_HASH = "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"  # REP-2016
+# ... and at close (the same document metadata.yaml holds under rosbag2_bagfile_information)
+RECORD_AT_CLOSE = f"""version: 9
+storage_identifier: mcap
+duration:
+  nanoseconds: 2000
+starting_time:
+  nanoseconds_since_epoch: {T0_NS}
+message_count: 3
+topics_with_message_count:
+  - topic_metadata:
+      name: /chatter
+      type: std_msgs/msg/String
+      serialization_format: cdr
+      offered_qos_profiles:
+        - history: keep_last
+          depth: 7
+          reliability: best_effort
+          durability: volatile
+          deadline:
+            sec: 9223372036
+            nsec: 854775807
+          lifespan:
+            sec: 9223372036
+            nsec: 854775807
+          liveliness: automatic
+          liveliness_lease_duration:
+            sec: 9223372036
+            nsec: 854775807
+          avoid_ros_namespace_conventions: false
+      type_description_hash: {STRING_HASH}
+    message_count: 3
+compression_format: ""
+compression_mode: ""
+relative_file_paths:
+  - rec_0.mcap
+files:
+  - path: rec_0.mcap
+    starting_time:
+      nanoseconds_since_epoch: {T0_NS}
+    duration:
+      nanoseconds: 2000
+    message_count: 3
+custom_data: ~
+ros_distro: jazzy"""
+
+
+def _ros2_style_bag(
+    bag: Path, records: list[dict[str, str]], qos_text: str, metadata_yaml: str | None
+) -> list[bytes]:
+    from mcap.writer import CompressionType
+    from mcap.writer import Writer as McapWriter
+
+    bag.mkdir()
+    sent = [string_msg(f"hi {i}") for i in range(3)]
+    with open(bag / f"{bag.name}_0.mcap", "wb") as f:
+        w: Any = McapWriter(f, compression=CompressionType.NONE)
+        w.start(profile="ros2", library="libmcap 1.4.0")
+        w.add_metadata("rosbag2", records[0])
+        sid = w.register_schema("std_msgs/msg/String", "ros2msg", b"string data")
+        cid = w.register_channel(
+            "/chatter",
+            "cdr",
+            sid,
+            {"offered_qos_profiles": qos_text, "topic_type_hash": STRING_HASH},
+        )
+        for i, data in enumerate(sent):
+            w.add_message(cid, T0_NS + i * 1000, data, T0_NS + i * 1000 - 5)
+        for record in records[1:]:
+            w.add_metadata("rosbag2", record)
+        w.finish()
+    if metadata_yaml is not None:
+        (bag / "metadata.yaml").write_text(metadata_yaml)
+    return sent
+
+
+def test_reads_a_bag_laid_out_like_jazzy_ros2_bag_record(tmp_path: Path) -> None:
+    bag = tmp_path / "rec"
+    wrapped = "rosbag2_bagfile_information:\n" + "".join(
+        f"  {line}\n" for line in RECORD_AT_CLOSE.splitlines()
+    )
+    records = [{"serialized_metadata": RECORD_AT_OPEN}, {"serialized_metadata": RECORD_AT_CLOSE}]
+    sent = _ros2_style_bag(bag, records, CHATTER_QOS, wrapped)
+    for target in (bag, bag / "rec_0.mcap"):
+        with BagReader(target) as r:
+            assert [(m.topic, m.data, m.log_time_ns) for m in r.messages()] == [
+                ("/chatter", d, T0_NS + i * 1000) for i, d in enumerate(sent)
+            ]
+            chatter = r.topic("/chatter")
+            assert (chatter.message_count, chatter.schema_encoding) == (3, "ros2msg")
+            assert chatter.type_hash == STRING_HASH
+            assert [(q.depth, q.reliability) for q in chatter.qos] == [(7, "best_effort")]
+            meta = r.storage_metadata
+            assert meta is not None
+            assert meta["message_count"] == 3  # the record written at close wins
+            assert meta["topics_with_message_count"][0]["topic_metadata"]["name"] == "/chatter"
+            assert r.ros_distro == "jazzy"
+            assert r.deserialize(next(r.messages())).data == "hi 0"

@@ -125,6 +125,9 @@ def test_recorded_bytes_are_the_published_bytes(tmp_path: Path, rt_node: Any, si
     assert qos["/joint_states"][0]["depth"] == 1000  # the publisher's offered profile
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert meta["message_count"] == 601
+    with open(bag / "rec_0.mcap", "rb") as f:  # the MCAP record holds the bare document
+        records = [m for m in make_reader(f).iter_metadata() if m.name == "rosbag2"]
+    assert yaml.safe_load(records[-1].metadata["serialized_metadata"]) == meta
 
 
 def test_all_topics_including_later_ones_and_exclude(tmp_path: Path, rt_node: Any) -> None:

@@ -10,6 +10,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
+import yaml
 from mcap.reader import make_reader
 from rosbags.highlevel import AnyReader
 
@@ -72,6 +73,10 @@ def test_sigkill_mid_recording_then_recover(tmp_path: Path) -> None:
     with open(bag / "killed_0.mcap", "rb") as f:
         got = [m.data for _, _, m in make_reader(f, validate_crcs=True).iter_messages()]
     assert got == expected
+    with open(bag / "killed_0.mcap", "rb") as f:
+        records = [m for m in make_reader(f).iter_metadata() if m.name == "rosbag2"]
+    final = yaml.safe_load(records[-1].metadata["serialized_metadata"])  # bare, as rosbag2's
+    assert (final["version"], final["message_count"]) == (9, durable)
     assert recover(bag).already_complete
 
 

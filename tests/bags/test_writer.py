@@ -10,6 +10,8 @@ import yaml
 from mcap.reader import make_reader
 from mcap.stream_reader import StreamReader
 from rosbags.highlevel import AnyReader
+from rosbags.interfaces import ConnectionExtRosbag2
+from rosbags.rosbag2 import Reader as Rosbag2Reader
 
 from bags.errors import BagError, BagExistsError
 from bags.metadata import parse_qos_profiles
@@ -84,6 +86,26 @@ def test_rosbags_reads_directory_and_bare_mcap_byte_identical(
         assert msg.data == "<robot name='x'/>"
 
 
+def test_rosbag2_reader_of_rosbags_reads_every_message(tmp_path: Path) -> None:
+    bag = tmp_path / "run"
+    sent = _mixed_bag(bag, "zstd")
+    with Rosbag2Reader(bag) as reader:
+        got = [(c.topic, bytes(raw), t) for c, t, raw in reader.messages()]
+        assert reader.message_count == len(sent)
+        assert reader.start_time == T0_NS
+        assert reader.duration == 300 * 1_000_000 + 200 + 1  # rosbags: end is exclusive
+        conns = {c.topic: c for c in reader.connections}
+    assert got == [(topic, data, log) for topic, data, log, _ in sent]
+    assert conns["/joint_states"].digest == (
+        "RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e"
+    )
+    ext = conns["/joint_states"].ext
+    assert isinstance(ext, ConnectionExtRosbag2)
+    qos = ext.offered_qos_profiles
+    assert [q.depth for q in qos] == [10]
+    assert qos[0].reliability.name == "RELIABLE"
+
+
 @pytest.mark.parametrize("compression", ["zstd", "lz4"])
 def test_mcap_reader_with_crc_validation(tmp_path: Path, compression: str) -> None:
     bag = tmp_path / "run"
@@ -116,7 +138,7 @@ def test_mcap_reader_with_crc_validation(tmp_path: Path, compression: str) -> No
     # the rosbag2 metadata record at open (empty) and at close (complete)
     assert [m.name for m in metadata] == ["rosbag2", "rosbag2"]
     final = yaml.safe_load(metadata[-1].metadata["serialized_metadata"])
-    assert final["rosbag2_bagfile_information"]["message_count"] == len(sent)
+    assert final["message_count"] == len(sent)  # the bare BagMetadata (see test_metadata.py)
     with open(bag / "run_0.mcap", "rb") as f:  # every record's CRC, streamed
         assert sum(1 for _ in StreamReader(f, validate_crcs=True).records) > 0
 
