@@ -40,6 +40,31 @@ _RELIABILITY = ("reliable", "best_effort", "system_default", "best_available", "
 _DURABILITY = ("volatile", "transient_local", "system_default", "best_available", "unknown")
 _LIVELINESS = ("automatic", "manual_by_topic", "system_default", "best_available", "unknown")
 
+# Metadata versions <= 8 (Humble, Iron) store the policies as the rmw enum values
+# (rmw/include/rmw/types.h); liveliness 2 is the deprecated MANUAL_BY_NODE, which has no name.
+_V8_POLICIES: dict[str, tuple[str, ...]] = {
+    "history": ("system_default", "keep_last", "keep_all", "unknown"),
+    "reliability": ("system_default", "reliable", "best_effort", "unknown", "best_available"),
+    "durability": ("system_default", "transient_local", "volatile", "unknown", "best_available"),
+    "liveliness": (
+        "system_default",
+        "automatic",
+        "unknown",
+        "manual_by_topic",
+        "unknown",
+        "best_available",
+    ),
+}
+
+
+def _policy(data: dict[str, Any], name: str, default: str) -> str:
+    """A policy as its version-9 name; an integer (version <= 8) is mapped to its name."""
+    value = data.get(name, default)
+    if isinstance(value, int) and not isinstance(value, bool):
+        names = _V8_POLICIES[name]
+        return names[value] if 0 <= value < len(names) else "unknown"
+    return str(value)
+
 
 @dataclass(frozen=True)
 class QosProfile:
@@ -90,7 +115,11 @@ class QosProfile:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> QosProfile:
-        """Inverse of ``to_dict`` (missing keys take the defaults)."""
+        """Inverse of ``to_dict`` (missing keys take the defaults).
+
+        Also reads the integer policies of metadata version 8 and older, as rosbag2's
+        ``convert<rclcpp::QoS>::decode`` does.
+        """
 
         def dur(value: Any) -> tuple[int, int]:
             if value is None:
@@ -98,13 +127,13 @@ class QosProfile:
             return (int(value.get("sec", 0)), int(value.get("nsec", 0)))
 
         return cls(
-            history=str(data.get("history", "keep_last")),
+            history=_policy(data, "history", "keep_last"),
             depth=int(data.get("depth", 10)),
-            reliability=str(data.get("reliability", "reliable")),
-            durability=str(data.get("durability", "volatile")),
+            reliability=_policy(data, "reliability", "reliable"),
+            durability=_policy(data, "durability", "volatile"),
             deadline=dur(data.get("deadline")),
             lifespan=dur(data.get("lifespan")),
-            liveliness=str(data.get("liveliness", "automatic")),
+            liveliness=_policy(data, "liveliness", "automatic"),
             liveliness_lease_duration=dur(data.get("liveliness_lease_duration")),
             avoid_ros_namespace_conventions=bool(data.get("avoid_ros_namespace_conventions")),
         )
@@ -132,9 +161,12 @@ def parse_qos_profiles(text: str) -> list[QosProfile]:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise BagFormatError(f"offered_qos_profiles is not YAML: {exc}") from exc
-    if not isinstance(data, list):
-        raise BagFormatError(f"offered_qos_profiles is not a list: {text[:80]!r}")
-    return [QosProfile.from_dict(item) for item in data]
+    if not isinstance(data, list) or not all(isinstance(item, dict) for item in data):
+        raise BagFormatError(f"offered_qos_profiles is not a list of profiles: {text[:80]!r}")
+    try:
+        return [QosProfile.from_dict(item) for item in data]
+    except (ValueError, TypeError, AttributeError) as exc:
+        raise BagFormatError(f"offered_qos_profiles: {exc}") from exc
 
 
 @dataclass

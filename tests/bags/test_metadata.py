@@ -40,7 +40,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
 from bags.errors import BagFormatError
-from bags.metadata import LATCHED_QOS, load_serialized_metadata
+from bags.metadata import LATCHED_QOS, QosProfile, load_serialized_metadata
 from bags.writer import BagWriter
 from tests.bags.synthetic import JOINT_STATE, T0_NS, joint_state, string_msg
 
@@ -284,3 +284,20 @@ def test_only_the_writer_makes_the_rosbag2_record() -> None:
     }
     # mcap_format encodes a Metadata record, metadata makes the rosbag2 one, writer writes it
     assert makers == {"bags/mcap_format.py", "bags/metadata.py", "bags/writer.py"}
+
+
+def test_version_8_integer_policies_map_to_rmw_names() -> None:
+    """Humble/Iron profiles: rmw enum values (rmw/include/rmw/types.h, Jazzy) to their names."""
+    v8 = {"history": 2, "depth": 0, "reliability": 4, "durability": 2, "liveliness": 5}
+    q = QosProfile.from_dict(v8)
+    assert (q.history, q.reliability, q.durability, q.liveliness) == (
+        "keep_all",
+        "best_available",
+        "volatile",
+        "best_available",
+    )
+    assert QosProfile.from_dict({"history": 0, "liveliness": 2}).history == "system_default"
+    assert QosProfile.from_dict({"liveliness": 2}).liveliness == "unknown"  # MANUAL_BY_NODE
+    assert QosProfile.from_dict({"reliability": 9}).reliability == "unknown"
+    with pytest.raises(ValueError, match="QoS history 'True'"):
+        QosProfile.from_dict({"history": True})

@@ -289,3 +289,45 @@ def test_reads_a_bag_laid_out_like_jazzy_ros2_bag_record(tmp_path: Path) -> None
             assert meta["topics_with_message_count"][0]["topic_metadata"]["name"] == "/chatter"
             assert r.ros_distro == "jazzy"
             assert r.deserialize(next(r.messages())).data == "hi 0"
+
+
+def test_reads_humble_and_iron_bags(tmp_path: Path) -> None:
+    """Before Jazzy the record held only ROS_DISTRO and the QoS policies were integers."""
+    v8_qos = (
+        "- history: 1\n  depth: 7\n  reliability: 2\n  durability: 1\n"
+        "  deadline:\n    sec: 9223372036\n    nsec: 854775807\n"
+        "  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 3\n"
+        "  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n"
+        "  avoid_ros_namespace_conventions: false"
+    )
+    bag = tmp_path / "humble"
+    sent = _ros2_style_bag(bag, [{"ROS_DISTRO": "humble"}], v8_qos, None)
+    with BagReader(bag / "humble_0.mcap") as r:
+        assert [m.data for m in r.messages()] == sent
+        assert r.storage_metadata is None
+        assert r.ros_distro == "humble"
+        (qos,) = r.topic("/chatter").qos
+        assert (qos.history, qos.reliability, qos.durability, qos.liveliness) == (
+            "keep_last",
+            "best_effort",
+            "transient_local",
+            "manual_by_topic",
+        )
+
+
+def test_unreadable_qos_and_metadata_records_give_clear_errors(tmp_path: Path) -> None:
+    bad = tmp_path / "badqos"
+    _ros2_style_bag(bad, [{"ROS_DISTRO": "iron"}], "- history: sometimes\n", None)
+    with pytest.raises(BagFormatError, match="offered_qos_profiles: QoS history 'sometimes'"):
+        BagReader(bad / "badqos_0.mcap")
+    scalar = tmp_path / "scalarqos"
+    _ros2_style_bag(scalar, [{"ROS_DISTRO": "iron"}], "keep_last", None)
+    with pytest.raises(BagFormatError, match="not a list of profiles"):
+        BagReader(scalar / "scalarqos_0.mcap")
+    broken = tmp_path / "brokenmeta"
+    _ros2_style_bag(broken, [{"serialized_metadata": "- just a list"}], CHATTER_QOS, None)
+    with BagReader(broken / "brokenmeta_0.mcap") as r:
+        with pytest.raises(BagFormatError, match="not a rosbag2 BagMetadata document"):
+            r.storage_metadata  # noqa: B018
+        assert r.ros_distro == ""  # unknown, but the bag still reads
+        assert len(list(r.messages())) == 3
