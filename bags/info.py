@@ -39,14 +39,25 @@ class BagInfo:
         return (self.end_ns - self.start_ns) * 1e-9
 
 
+def bag_size(path: str | os.PathLike[str]) -> int:
+    """The size [bytes] ``ros2 bag info`` reports: a file's size, or for a bag directory the
+    sum over the regular files directly in it, ``metadata.yaml`` included (what rosbag2's
+    ``MetadataIo::read_metadata`` takes from ``rcutils_calculate_directory_size``).
+    """
+    p = Path(path)
+    if not p.is_dir():
+        return p.stat().st_size
+    return sum(e.stat().st_size for e in os.scandir(p) if e.is_file())
+
+
 def bag_info(path: str | os.PathLike[str]) -> BagInfo:
-    """Read a bag's summary (no message is decoded)."""
+    """Read a bag's summary (no message is decoded); the values ``ros2 bag info`` shows."""
     with BagReader(path) as r:
         compression = sorted({c for f in r.files for c in f.compression})
         return BagInfo(
             path=Path(path),
             files=[f.path.name for f in r.files],
-            size_bytes=sum(f.size for f in r.files),
+            size_bytes=bag_size(path),
             storage_id="mcap",
             ros_distro=r.ros_distro,
             start_ns=r.start_ns,

@@ -7,6 +7,7 @@ import io
 from pathlib import Path
 
 import pytest
+import yaml
 
 from bags.errors import BagError, BagExistsError
 from bags.export import export, file_stem, flatten
@@ -34,6 +35,35 @@ def test_info_reports_like_ros2_bag_info(tmp_path: Path) -> None:
     ) in text
     assert f"({(T0_NS + 500) // 10**9}.{(T0_NS + 500) % 10**9:09d})" in text
     assert bag_info(bag / "b_0.mcap").ros_distro == "jazzy"  # bare file: from the MCAP record
+
+
+def test_info_agrees_with_what_ros2_bag_info_reads(tmp_path: Path) -> None:
+    """``ros2 bag info DIR`` shows metadata.yaml (rosbag2_cpp Info::read_metadata) and, as
+    the bag size, the sum of the files in the directory (rcutils_calculate_directory_size);
+    ``ros2 bag info FILE.mcap`` the storage's own metadata and the file's size."""
+    bag = tmp_path / "b"
+    write_joint_state_bag(bag, 100, chunk_size=3000)
+    doc = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    info = bag_info(bag)
+    assert info.storage_id == doc["storage_identifier"] == "mcap"
+    assert info.ros_distro == doc["ros_distro"]
+    assert info.files == doc["relative_file_paths"]
+    assert info.message_count == doc["message_count"]
+    assert info.start_ns == doc["starting_time"]["nanoseconds_since_epoch"]
+    assert info.end_ns - info.start_ns == doc["duration"]["nanoseconds"]
+    assert [(t.name, t.type, t.count, t.serialization_format) for t in info.topics] == [
+        (
+            t["topic_metadata"]["name"],
+            t["topic_metadata"]["type"],
+            t["message_count"],
+            t["topic_metadata"]["serialization_format"],
+        )
+        for t in doc["topics_with_message_count"]
+    ]
+    files = [bag / "b_0.mcap", bag / "metadata.yaml"]
+    assert sorted(bag.iterdir()) == sorted(files)
+    assert info.size_bytes == sum(f.stat().st_size for f in files)
+    assert bag_info(bag / "b_0.mcap").size_bytes == (bag / "b_0.mcap").stat().st_size
 
 
 def test_csv_export_has_every_field(tmp_path: Path) -> None:
