@@ -29,6 +29,7 @@ the node's pure settings module then validates.
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, TypeVar
 
@@ -60,7 +61,8 @@ def run_node(
     node: Any = None
     try:
         try:
-            node = node_factory()
+            with _signals_request_shutdown():
+                node = node_factory()
         except startup_errors as exc:
             if startup_logger is not None:
                 rt.get_logger(startup_logger).fatal(f"cannot start: {exc}")
@@ -73,6 +75,20 @@ def run_node(
             node.destroy_node()
         rt.try_shutdown()
     return 0
+
+
+def _signals_request_shutdown() -> contextlib.AbstractContextManager[Any]:
+    """While a node is built, SIGINT/SIGTERM only request the shutdown (``spin`` then returns
+    at once), as for an rclpy node started with SIGINT ignored. A KeyboardInterrupt raised
+    there could surface inside an ``exec`` (dataclass creation at import time), after which
+    CPython 3.11 ends the process by SIGINT (exit 130) although ``run_node`` caught it."""
+    import ros_runtime as rt
+
+    if rt.BACKEND != "dds":
+        return contextlib.nullcontext()
+    from ros_runtime import signals
+
+    return signals.spinning()
 
 
 def declare_parameter_values(node: Any, defaults: Mapping[str, Any]) -> dict[str, Any]:

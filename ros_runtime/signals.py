@@ -1,7 +1,11 @@
 """SIGINT / SIGTERM: shut the contexts down so that ``spin()`` returns and the node exits 0.
 
 ``install()`` (called by ``init()`` in the main thread) sets handlers for SIGINT and SIGTERM
-where the default ones are in place. A signal marks every live context as shutting down and
+where the default ones are in place, and also where the signal was inherited as ignored: a
+non-interactive shell starts ``node &`` with SIGINT ignored, and rclpy installs its handlers
+whatever the inherited disposition, so ``kill -INT`` stops a node started from a script on
+either backend. A handler that the program set itself (a Python function) is left alone.
+A signal marks every live context as shutting down and
 wakes their executors: ``spin()`` returns, ``ok()`` turns False, the node's ``main`` then
 destroys its nodes and calls ``shutdown()`` (an ``atexit`` hook releases anything left).
 Unlike bare rclpy, a spinning node therefore sees no KeyboardInterrupt traceback. A SIGINT
@@ -33,6 +37,8 @@ _installed = False
 _received: list[int] = []
 _spinning = 0
 _wakeup_socket: socket.socket | None = None
+# dispositions replaced by ours: the defaults, and "ignored" as a script's ``&`` leaves SIGINT
+_REPLACEABLE = (signal.SIG_DFL, signal.SIG_IGN, signal.default_int_handler, None)
 
 
 def register(context: Context) -> None:
@@ -108,7 +114,7 @@ def install() -> None:
     _installed = True
     for signum in (signal.SIGINT, signal.SIGTERM):
         current = signal.getsignal(signum)
-        if current in (signal.SIG_DFL, signal.default_int_handler, None):
+        if current in _REPLACEABLE:
             signal.signal(signum, _handler)
     _install_wakeup()
     atexit.register(_shutdown_all)
