@@ -106,10 +106,35 @@ def _split_assignment(text: str, flag: str) -> tuple[str | None, str, str]:
     return node, left, value
 
 
+class ParamsFileLoader(yaml.SafeLoader):  # type: ignore[misc]
+    """YAML as rcl_yaml_param_parser reads it: tags are ignored, each node is built by its kind.
+
+    rcl parses the libyaml event stream and never looks at application tags, so a file that
+    ``yaml.dump`` wrote (launch_ros writes lists of a parameters dict as
+    ``!!python/tuple [...]``) loads in rclpy. Here an unknown tag on a sequence gives a list, on
+    a mapping a dict, on a scalar the value the untagged scalar would have; nothing is executed.
+    """
+
+    def construct_undefined(self, node: yaml.Node) -> Any:
+        if isinstance(node, yaml.SequenceNode):
+            return self.construct_sequence(node, deep=True)
+        if isinstance(node, yaml.MappingNode):
+            return self.construct_mapping(node, deep=True)
+        assert isinstance(node, yaml.ScalarNode)
+        value = self.construct_scalar(node)
+        if node.style in ("'", '"'):
+            return value
+        tag = self.resolve(yaml.ScalarNode, value, (True, False))
+        return self.yaml_constructors[tag](self, yaml.ScalarNode(tag, value))
+
+
+ParamsFileLoader.add_constructor(None, ParamsFileLoader.construct_undefined)
+
+
 def parse_parameter_value(text: str, where: str) -> Any:
     """A ``-p`` value: YAML scalar or flow sequence, checked to be a ROS parameter type."""
     try:
-        value = yaml.safe_load(text) if text.strip() else text
+        value = yaml.load(text, Loader=ParamsFileLoader) if text.strip() else text
     except yaml.YAMLError as exc:
         raise RosArgumentError(f"{where}: value {text!r} is not valid YAML: {exc}") from None
     return _checked_value(value, where)
@@ -220,7 +245,7 @@ def load_params_file(path: str | Path) -> list[ParameterOverride]:
     except OSError as exc:
         raise RosArgumentError(f"--params-file {file}: cannot read: {exc.strerror}") from None
     try:
-        doc = yaml.safe_load(text)
+        doc = yaml.load(text, Loader=ParamsFileLoader)  # builds plain data only
     except yaml.YAMLError as exc:
         raise RosArgumentError(f"--params-file {file}: not valid YAML: {exc}") from None
     if doc is None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+import yaml
 
 from ros_runtime.arguments import (
     load_params_file,
@@ -107,6 +108,67 @@ def test_params_file_wildcards_nesting_and_order(tmp_path: Path) -> None:
     only_file = parse_ros_args(["--ros-args", "--params-file", str(file)])
     assert only_file.parameters_for("/sim_node")["dt"] == 0.001
     assert only_file.parameters_for("/other")["dt"] == 0.01
+
+
+def _launch_ros_params_file(tmp_path: Path, key: str, params: dict[str, object]) -> Path:
+    """A parameters file as launch_ros writes one for ``Node(parameters=[{...}])``
+    (launch_ros/actions/node.py ``_create_params_file_from_dict``: ``yaml.dump`` of
+    ``{<node name or '/**'>: {'ros__parameters': params}}``, lists normalised to tuples)."""
+    file = tmp_path / "launch_params_x"
+    with file.open("w", encoding="utf-8") as h:
+        yaml.dump({key: {"ros__parameters": params}}, h, default_flow_style=False)
+    return file
+
+
+def test_params_file_written_by_launch_ros_loads_as_rclpy_loads_it(tmp_path: Path) -> None:
+    params = {
+        "robot": "arm7",
+        "dt": 0.001,
+        "steps": 3,
+        "use_sim_time": True,
+        "q0": (0.0, 0.9, 0.0),
+        "names": ("a", "b"),
+        "gains": {"kp": (100.0, 50.0)},
+    }
+    file = _launch_ros_params_file(tmp_path, "/**", params)
+    assert "!!python/tuple" in file.read_text()  # the tag our YAML loading refused (issue 13)
+    args = parse_ros_args(["--ros-args", "--params-file", str(file)])
+    assert args.parameters_for("/sim_node") == {
+        "robot": "arm7",
+        "dt": 0.001,
+        "steps": 3,
+        "use_sim_time": True,
+        "q0": [0.0, 0.9, 0.0],
+        "names": ["a", "b"],
+        "gains.kp": [100.0, 50.0],
+    }
+    named = _launch_ros_params_file(tmp_path, "/ns/sim_node", {"dt": 0.002})
+    args = parse_ros_args(["--ros-args", "--params-file", str(named)])
+    assert args.parameters_for("/ns/sim_node") == {"dt": 0.002}
+    assert args.parameters_for("/sim_node") == {}
+
+
+def test_parameter_rules_written_by_launch_ros() -> None:
+    # launch_ros turns Parameter('name', value) into -p name:=<yaml.dump(value)>
+    rules = [f"k{i}:={yaml.dump(v)}" for i, v in enumerate([(1.0, 2.0), "text", 3])]
+    args = parse_ros_args(["--ros-args", *[x for r in rules for x in ("-p", r)]])
+    assert args.parameters_for("/n") == {"k0": [1.0, 2.0], "k1": "text", "k2": 3}
+
+
+def test_tags_are_ignored_never_executed(tmp_path: Path) -> None:
+    file = tmp_path / "tagged.yaml"
+    file.write_text(
+        "n:\n  ros__parameters:\n"
+        "    cmd: !!python/object/apply:os.system ['exit 3']\n"
+        "    s: !!python/str '5'\n"
+        "    f: !custom 2.5\n",
+        encoding="utf-8",
+    )
+    assert parse_ros_args(["--ros-args", "--params-file", str(file)]).parameters_for("/n") == {
+        "cmd": ["exit 3"],
+        "s": "5",
+        "f": 2.5,
+    }
 
 
 def test_params_file_errors(tmp_path: Path) -> None:
