@@ -4,7 +4,10 @@
   accept ``ros_runtime.qos.QoSProfile`` (converted to ``rclpy.qos.QoSProfile``);
 - ``spin`` / ``spin_once`` / executors are rclpy's, except that ``spin`` returns (instead of
   raising KeyboardInterrupt / ExternalShutdownException) when a signal shuts ROS down, as on
-  the dds backend; ``shutdown`` is ``rclpy.try_shutdown`` (idempotent).
+  the dds backend; ``shutdown`` is ``rclpy.try_shutdown`` (idempotent);
+- ``init`` and ``Context.init`` first apply our discovery default (``ros_runtime.discovery``:
+  loopback unless ``ROS_AUTOMATIC_DISCOVERY_RANGE`` or ``CYCLONEDDS_URI`` say otherwise), so a
+  process is as local on rclpy as on the dds backend; ``Context`` is rclpy's context class.
 
 Only imported when ``NUTSHELL_BACKEND`` resolves to rclpy.
 """
@@ -16,6 +19,7 @@ from typing import Any
 import rcl_interfaces.msg  # type: ignore[import-not-found]
 import rclpy
 import rclpy.clock
+import rclpy.context
 import rclpy.duration
 import rclpy.executors
 import rclpy.logging
@@ -23,7 +27,9 @@ import rclpy.node
 import rclpy.parameter
 import rclpy.qos
 import rclpy.time
+import rclpy.utilities
 
+from ros_runtime import discovery
 from ros_runtime import qos as our_qos
 
 
@@ -63,6 +69,22 @@ class Node(rclpy.node.Node):  # type: ignore[misc]
         )
 
 
+class Context(rclpy.context.Context):  # type: ignore[misc]
+    """rclpy's Context whose ``init`` applies our discovery default first."""
+
+    def init(self, args: Any = None, *, domain_id: int | None = None, **kw: Any) -> None:
+        discovery.configure()
+        super().init(args, domain_id=domain_id, **kw)
+
+
+def init(
+    *, args: Any = None, context: Any = None, domain_id: int | None = None, **kw: Any
+) -> None:
+    """rclpy.init (signal handlers included) after our discovery default."""
+    discovery.configure()
+    rclpy.init(args=args, context=context, domain_id=domain_id, **kw)
+
+
 def _quiet(call: Any) -> None:
     try:
         call()
@@ -92,7 +114,9 @@ class SingleThreadedExecutor(rclpy.executors.SingleThreadedExecutor):  # type: i
 def exports() -> dict[str, Any]:
     """The names ``ros_runtime`` re-exports on this backend."""
     return {
-        "init": rclpy.init,
+        "init": init,
+        "Context": Context,
+        "get_default_context": rclpy.utilities.get_default_context,
         "ok": rclpy.ok,
         "shutdown": rclpy.try_shutdown,
         "try_shutdown": rclpy.try_shutdown,

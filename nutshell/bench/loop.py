@@ -117,6 +117,7 @@ def across_processes(sim_seconds: float = SIM_SECONDS, *, domain_id: int) -> dic
     """The loop as three processes; the probe in this process (its own context, a thread)."""
     import ros_runtime as rt
     from nutshell.launch import Launch, NodeSpec, OutputSink
+    from ros_runtime.private_context import new_context
 
     domain = domain_id
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -130,8 +131,7 @@ def across_processes(sim_seconds: float = SIM_SECONDS, *, domain_id: int) -> dic
         ),
         NodeSpec("sim_node", module="sim_node.node", parameters=params["sim_node"], required=True),
     ]
-    context: Any = rt.Context()
-    context.init(args=[], domain_id=domain)
+    context: Any = new_context(domain_id=domain)
     probe_node: Any = rt.Node("bench_loop_probe", context=context)
     probe = ArrivalProbe(probe_node)
     executor: Any = rt.SingleThreadedExecutor(context=context)
@@ -156,7 +156,7 @@ def across_processes(sim_seconds: float = SIM_SECONDS, *, domain_id: int) -> dic
         done.set()
         thread.join(2.0)
         probe_node.destroy_node()
-        context.shutdown()
+        context.try_shutdown()
     return probe.figures()
 
 
@@ -165,6 +165,7 @@ def in_one_process(sim_seconds: float = SIM_SECONDS, *, domain_id: int) -> dict[
     import ros_runtime as rt
     from controller_node.node import ControllerNode
     from nutshell.launch.command_line import format_parameter_value
+    from ros_runtime.private_context import new_context
     from sim_node.node import SimNode
     from trajectory_node.node import TrajectoryNode
 
@@ -177,8 +178,7 @@ def in_one_process(sim_seconds: float = SIM_SECONDS, *, domain_id: int) -> dict[
             out += ["-p", f"{key}:={format_parameter_value(value)}"]
         return out
 
-    context: Any = rt.Context()
-    context.init(args=[], domain_id=domain)
+    context: Any = new_context(domain_id=domain)
     executor: Any = rt.SingleThreadedExecutor(context=context)
     nodes: list[Any] = []
     try:
@@ -200,7 +200,7 @@ def in_one_process(sim_seconds: float = SIM_SECONDS, *, domain_id: int) -> dict[
     finally:
         for node in nodes:
             node.destroy_node()
-        context.shutdown()
+        context.try_shutdown()
     return probe.figures()
 
 

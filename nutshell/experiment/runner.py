@@ -36,23 +36,23 @@ def domain_in_use(domain_id: int, listen: float = 0.5) -> bool:
     """Whether any ROS node or DDS topic shows up on ``domain_id`` within ``listen`` [s]
     (a private ros_runtime context on loopback, like every node of this project)."""
     import ros_runtime as rt
+    from ros_runtime.private_context import private_context
 
-    context: Any = rt.Context()
-    context.init(args=[], domain_id=domain_id)
-    try:
+    with private_context(domain_id=domain_id) as context:
         node: Any = rt.Node("nutshell_domain_probe", context=context)
         executor: Any = rt.SingleThreadedExecutor(context=context)
         executor.add_node(node)
         deadline = time.monotonic() + listen
-        while True:
-            executor.spin_once(timeout_sec=0.05)
-            others = [n for n in node.get_node_names() if n != "nutshell_domain_probe"]
-            if others or node.get_topic_names_and_types():
-                return True
-            if time.monotonic() >= deadline:
-                return False
-    finally:
-        context.shutdown()
+        try:
+            while True:
+                executor.spin_once(timeout_sec=0.05)
+                others = [n for n in node.get_node_names() if n != "nutshell_domain_probe"]
+                if others or node.get_topic_names_and_types():
+                    return True
+                if time.monotonic() >= deadline:
+                    return False
+        finally:
+            node.destroy_node()
 
 
 @contextlib.contextmanager

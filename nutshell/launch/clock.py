@@ -34,21 +34,22 @@ class SimClock:
     """The latest ``/clock`` time [s] (None until the first message), on its own context.
 
     Subscribes through ``ros_runtime`` with the ROS 2 clock QoS, in a private context and a
-    background executor thread, on ``domain_id`` (None: ``ROS_DOMAIN_ID``). Tested on the dds
-    backend; the rclpy branch (a private ``rclpy.context.Context``) has not been run here.
+    background executor thread, on ``domain_id`` (None: ``ROS_DOMAIN_ID``), of the active
+    backend (``ros_runtime.private_context``).
     """
 
     def __init__(self, domain_id: int | None = None, node_name: str = "nutshell_launch") -> None:
         try:
             import ros_runtime as rt
             from ros_runtime.msg import Clock
+            from ros_runtime.private_context import new_context
             from ros_runtime.qos import clock_qos
         except ImportError as exc:  # pragma: no cover - the runtime is part of the project
             raise LaunchError(f"clock: sim needs ros_runtime to read /clock ({exc})") from None
         self._lock = threading.Lock()
         self._latest_ns: int | None = None
         self._closed = threading.Event()
-        self._context: Any = _private_context(rt.BACKEND, domain_id)
+        self._context: Any = new_context(domain_id=domain_id)
         self._node: Any = rt.Node(node_name, context=self._context)
         self._node.create_subscription(Clock, "/clock", self._on_clock, clock_qos)
         self._executor: Any = rt.SingleThreadedExecutor(context=self._context)
@@ -73,20 +74,5 @@ class SimClock:
         self._closed.set()
         self._thread.join(2.0)
         self._node.destroy_node()
-        self._context.shutdown()
+        self._context.try_shutdown()
 
-
-def _private_context(backend: str, domain_id: int | None) -> Any:
-    """An initialised context of its own, so the launch's node never touches the default one."""
-    if backend == "rclpy":  # pragma: no cover - needs a ROS 2 install (not run here)
-        import rclpy
-        import rclpy.context
-
-        context = rclpy.context.Context()
-        rclpy.init(args=[], context=context, domain_id=domain_id)
-        return context
-    from ros_runtime.context import Context
-
-    context = Context()
-    context.init(args=[], domain_id=domain_id)
-    return context
