@@ -1,7 +1,8 @@
 """The ``bag_recorder`` node: records topics into a rosbag2 MCAP bag, bytes unchanged.
 
-It subscribes with raw subscriptions (``raw=True``: the CDR bytes as received, never decoded)
-and hands each message with its receive and source timestamps to a ``RecordSink``. Topics
+It subscribes with raw subscriptions (``raw=True``: the CDR bytes as received, never decoded;
+the topic's message class of the active backend, rclpy's own on rclpy) and hands each message
+with its receive and source timestamps to a ``RecordSink``. Topics
 are typed from the ROS graph: named topics are subscribed as soon as they appear; with
 ``--all`` every topic is, including ones that appear later (checked every 0.2 s), except
 those matching ``--exclude``. With ``--use-sim-time``, log times follow ``/clock`` (which is
@@ -118,7 +119,7 @@ class BagRecorder:
 
     def discover(self) -> None:
         """Subscribe every wanted topic the graph shows and the recorder does not have yet."""
-        from ros_runtime.messages import message_class
+        from ros_runtime import msg
 
         for name, types in self.node.get_topic_names_and_types():
             if name in self.subscriptions or name in self._skipped or not self._want(name):
@@ -136,7 +137,7 @@ class BagRecorder:
             qos = subscription_qos(name, offered)
             self.sink.add_topic(name, msgtype, [_bags_qos(q) for q in offered or [qos]])
             self.subscriptions[name] = self.node.create_subscription(
-                message_class(msgtype), name, self._callback(name), qos, raw=True
+                msg.get(msgtype), name, self._callback(name), qos, raw=True
             )
             self.node.get_logger().info(f"recording {name} [{msgtype}]")
 
