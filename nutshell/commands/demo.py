@@ -87,8 +87,10 @@ def _demo(args: argparse.Namespace) -> int:
     from bags.analyze import format_analysis
     from nutshell.experiment import domain_for_run, load_experiment, run_experiment
     from nutshell.launch import OutputSink, StopRequest
+    from ros_runtime.backend import describe_backend
 
     start = time.monotonic()
+    print(f"demo: ROS 2 backend {describe_backend()}", flush=True)
     loopback_environment()
     experiment = load_experiment("demo")
     out = _out_dir(Path(args.root))
