@@ -26,7 +26,7 @@ STAMP312 := $(VENV312)/.nutshell-installed
 CARGO ?= $(shell command -v cargo 2>/dev/null)
 RUST_PEER := interop/rust_peer/target/release/rust_peer
 
-.PHONY: venv test demo lint typecheck pytest pytest312 interop-peer clean
+.PHONY: venv test demo lint typecheck pytest pytest312 interop-peer test-ros clean
 
 # The editable install maps the top-level packages that exist when it runs.
 PACKAGE_INITS := $(wildcard */__init__.py)
@@ -45,8 +45,10 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy $(PACKAGES) examples tests
 
+# make test is ROS-free even in a shell where ROS 2 is sourced: the dds backend, and the
+# real-Jazzy checks of tests/ros skip with their reason.
 pytest: $(STAMP)
-	$(BIN)/pytest
+	NUTSHELL_BACKEND=dds $(BIN)/pytest
 
 $(STAMP312): pyproject.toml constraints.txt $(PACKAGE_INITS)
 	test -x $(VENV312)/bin/python || $(PYTHON312) -m venv $(VENV312)
@@ -56,7 +58,7 @@ $(STAMP312): pyproject.toml constraints.txt $(PACKAGE_INITS)
 
 ifneq ($(strip $(PYTHON312)),)
 pytest312: $(STAMP312)
-	$(VENV312)/bin/pytest -q -p no:cacheprovider --ignore=tests/e2e
+	NUTSHELL_BACKEND=dds $(VENV312)/bin/pytest -q -p no:cacheprovider --ignore=tests/e2e
 else
 pytest312:
 	@echo "python3.12 not found: the Python 3.12 run is skipped"
@@ -72,6 +74,27 @@ interop-peer:
 endif
 
 test: lint typecheck interop-peer pytest pytest312
+
+# Checks against a real ROS 2 Jazzy; not part of `make test` nor CI. Source it through ROS_SETUP:
+#   ROS_SETUP=/opt/ros/jazzy/setup.bash make test-ros
+# The nodes, DDS, bag, launch and end-to-end tests run on the rclpy backend, and tests/ros
+# checks our nodes and bags with the real tools (ros2cli, ros2 bag, colcon, ros2 launch).
+# DDS stays on loopback: CYCLONEDDS_URI is the LOCALHOST configuration of ros_runtime.discovery.
+ROS_SETUP ?=
+ROS_TESTS := tests/ros tests/e2e tests/bags/test_recorder.py tests/examples \
+	tests/ros_runtime/test_signals_from_scripts.py \
+	$(wildcard tests/*_node/test_node.py) \
+	tests/nutshell/test_launch_dds.py tests/nutshell/test_launch_runner.py \
+	tests/nutshell/test_goal_joint.py tests/nutshell/test_goal_pose.py \
+	tests/nutshell/test_experiment_domain.py tests/nutshell/test_launch_launch_py.py
+LOOPBACK_URI = $(shell $(BIN)/python -c 'from ros_runtime.discovery import cyclonedds_config; print(cyclonedds_config("LOCALHOST"))')
+
+test-ros: $(STAMP)
+	@test -n "$(ROS_SETUP)" || { echo "usage: ROS_SETUP=/opt/ros/jazzy/setup.bash make test-ros"; exit 2; }
+	bash -c 'source "$(ROS_SETUP)" && \
+	  export NUTSHELL_TEST_ROS=1 NUTSHELL_BACKEND=rclpy RMW_IMPLEMENTATION=rmw_cyclonedds_cpp \
+	         ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST CYCLONEDDS_URI='"'"'$(LOOPBACK_URI)'"'"' && \
+	  $(BIN)/pytest -p no:cacheprovider -rs $(ROS_TESTS)'
 
 # The main job: every node as its own process on a local (loopback) DDS domain,
 # a pose goal, a recorded bag, a metrics summary and a plot under runs/.

@@ -81,9 +81,7 @@ def test_echo_once_json_and_hz_on_a_best_effort_publisher(peer: Any) -> None:
 
 @pytest.mark.dds
 @pytest.mark.timeout(90)
-@pytest.mark.parametrize(
-    ("times", "rate"), [(1, 10.0), (3, 20.0), (300, 100.0), (1000, 1000.0)]
-)
+@pytest.mark.parametrize(("times", "rate"), [(1, 10.0), (3, 20.0), (300, 100.0), (1000, 1000.0)])
 def test_pub_times_publishes_exactly_n_and_delivers_every_message(
     context: Any, tmp_path: Path, times: int, rate: float
 ) -> None:
