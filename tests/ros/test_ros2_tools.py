@@ -68,13 +68,15 @@ def _record_for(ros: RosSession, recorder: Process, samples: int) -> None:
 
 
 def _record_with_our_recorder(ros: RosSession, bag: Path, backend: str) -> None:
-    """Our recorder on ``backend`` records a free-running dds sim_node for a while."""
-    ros.node("sim_node.node", *FREE_RUNNING_SIM, backend="dds")
+    """Our recorder on ``backend`` records a free-running dds sim_node for a while; the
+    sim_node is stopped after (a later play must be the only publisher)."""
+    sim = ros.node("sim_node.node", *FREE_RUNNING_SIM, backend="dds")
     recorder = ros.start(
         sys.executable, "-m", "bags.recorder", "-o", str(bag), "/joint_states", "/clock",
         "/robot_description", backend=backend,
     )  # fmt: skip
     _record_for(ros, recorder, 300)
+    assert sim.stop(signal.SIGINT) == 0, sim.output()
 
 
 def _play_into_subscriber(ros: RosSession, bag: Path, topic: str) -> tuple[int, str]:
