@@ -13,11 +13,12 @@ One document, two places, as rosbag2 0.26 (Jazzy) writes them:
 The document's keys, their order and nesting are those of ``YAML::convert<BagMetadata>::encode``
 (rosbag2_storage/include/rosbag2_storage/yaml.hpp); the text is laid out in yaml-cpp's block
 style (sequences indented under their key, ``~`` for null, ``""`` for quoted strings, no final
-newline), which any YAML parser reads as the same document.
+newline): for the documents we write, the same bytes as rosbag2's own files.
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -261,14 +262,23 @@ def _represent_none(dumper: yaml.SafeDumper, _value: None) -> yaml.ScalarNode:
 _Rosbag2Dumper.add_representer(type(None), _represent_none)
 
 
+# PyYAML writes an empty sequence as "key: []", yaml-cpp as "key:" and "[]" indented below it
+_EMPTY_SEQUENCE_VALUE = re.compile(r"^((?: |- )*)([^ \n][^\n]*): \[\]$", re.MULTILINE)
+
+
+def _empty_sequence_below(match: re.Match[str]) -> str:
+    prefix, key = match.group(1), match.group(2)
+    return f"{prefix}{key}:\n{' ' * (len(prefix) + 2)}[]"
+
+
 def _dump(data: Any) -> str:
     text = yaml.dump(data, Dumper=_Rosbag2Dumper, sort_keys=False, default_flow_style=False)
-    return str(text).rstrip("\n")
+    return _EMPTY_SEQUENCE_VALUE.sub(_empty_sequence_below, str(text)).rstrip("\n")
 
 
 def metadata_file_yaml(document: dict[str, Any]) -> str:
     """The text of ``metadata.yaml``: the document under ``rosbag2_bagfile_information``."""
-    return _dump({METADATA_FILE_KEY: document}) + "\n"
+    return _dump({METADATA_FILE_KEY: document})
 
 
 def serialized_metadata(document: dict[str, Any]) -> str:

@@ -97,3 +97,91 @@ def write_joint_state_bag(
             w.write("/joint_states", data, t + 500, t)
             payloads.append(data)
     return payloads
+
+
+# Texts as rosbag2 0.26 (Jazzy) `ros2 bag record` writes them for a bag "rec" with three
+# std_msgs/String messages on /chatter, 1 us apart from T0_NS, laid out by yaml-cpp (checked
+# against a bag recorded by ros2 bag record 0.26.5). The rosbag2 record at open (no message
+# yet: rosbag2 puts INT64_MAX as the start)...
+RECORD_AT_OPEN = """version: 9
+storage_identifier: mcap
+duration:
+  nanoseconds: 0
+starting_time:
+  nanoseconds_since_epoch: 9223372036854775807
+message_count: 0
+topics_with_message_count:
+  []
+compression_format: ""
+compression_mode: ""
+relative_file_paths:
+  - rec_0.mcap
+files:
+  - path: rec_0.mcap
+    starting_time:
+      nanoseconds_since_epoch: 9223372036854775807
+    duration:
+      nanoseconds: 0
+    message_count: 0
+custom_data: ~
+ros_distro: jazzy"""
+CHATTER_QOS = """- history: keep_last
+  depth: 7
+  reliability: best_effort
+  durability: volatile
+  deadline:
+    sec: 9223372036
+    nsec: 854775807
+  lifespan:
+    sec: 9223372036
+    nsec: 854775807
+  liveliness: automatic
+  liveliness_lease_duration:
+    sec: 9223372036
+    nsec: 854775807
+  avoid_ros_namespace_conventions: false"""
+STRING_HASH = "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"  # REP-2016
+# ... and at close (the same document metadata.yaml holds under rosbag2_bagfile_information)
+RECORD_AT_CLOSE = f"""version: 9
+storage_identifier: mcap
+duration:
+  nanoseconds: 2000
+starting_time:
+  nanoseconds_since_epoch: {T0_NS}
+message_count: 3
+topics_with_message_count:
+  - topic_metadata:
+      name: /chatter
+      type: std_msgs/msg/String
+      serialization_format: cdr
+      offered_qos_profiles:
+        - history: keep_last
+          depth: 7
+          reliability: best_effort
+          durability: volatile
+          deadline:
+            sec: 9223372036
+            nsec: 854775807
+          lifespan:
+            sec: 9223372036
+            nsec: 854775807
+          liveliness: automatic
+          liveliness_lease_duration:
+            sec: 9223372036
+            nsec: 854775807
+          avoid_ros_namespace_conventions: false
+      type_description_hash: {STRING_HASH}
+    message_count: 3
+compression_format: ""
+compression_mode: ""
+relative_file_paths:
+  - rec_0.mcap
+files:
+  - path: rec_0.mcap
+    starting_time:
+      nanoseconds_since_epoch: {T0_NS}
+    duration:
+      nanoseconds: 2000
+    message_count: 3
+custom_data: ~
+ros_distro: jazzy"""

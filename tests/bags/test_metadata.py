@@ -40,9 +40,24 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
 from bags.errors import BagFormatError
-from bags.metadata import LATCHED_QOS, QosProfile, load_serialized_metadata
+from bags.metadata import (
+    LATCHED_QOS,
+    QosProfile,
+    load_serialized_metadata,
+    metadata_file_yaml,
+    qos_profiles_yaml,
+    serialized_metadata,
+)
 from bags.writer import BagWriter
-from tests.bags.synthetic import JOINT_STATE, T0_NS, joint_state, string_msg
+from tests.bags.synthetic import (
+    CHATTER_QOS,
+    JOINT_STATE,
+    RECORD_AT_CLOSE,
+    RECORD_AT_OPEN,
+    T0_NS,
+    joint_state,
+    string_msg,
+)
 
 REPO = Path(__file__).resolve().parents[2]
 JS_HASH = "RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e"
@@ -224,6 +239,17 @@ def test_schemas_and_channels_as_create_topic_writes_them(tmp_path: Path) -> Non
         parsed = yaml.safe_load(ch.metadata["offered_qos_profiles"])
         assert parsed == profiles
         assert list(parsed[0]) == list(DEFAULT_PROFILE)
+
+
+@pytest.mark.parametrize("text", [RECORD_AT_OPEN, RECORD_AT_CLOSE])
+def test_yaml_is_laid_out_byte_for_byte_as_yaml_cpp_emits_it(text: str) -> None:
+    """rosbag2's own texts (synthetic.py) come out unchanged: record, metadata.yaml, QoS."""
+    document = yaml.safe_load(text)
+    assert serialized_metadata(document) == text
+    indented = "\n".join(f"  {line}" for line in text.splitlines())
+    assert metadata_file_yaml(document) == "rosbag2_bagfile_information:\n" + indented
+    assert qos_profiles_yaml([QosProfile(depth=7, reliability="best_effort")]) == CHATTER_QOS
+    assert qos_profiles_yaml([]) == "[]"
 
 
 def test_rosbags_writer_stores_the_same_shape(tmp_path: Path) -> None:

@@ -22,7 +22,11 @@ from bags.errors import (
 )
 from bags.reader import BagReader
 from tests.bags.synthetic import (
+    CHATTER_QOS,
     JOINT_STATE,
+    RECORD_AT_CLOSE,
+    RECORD_AT_OPEN,
+    STRING_HASH,
     T0_NS,
     joint_state,
     string_msg,
@@ -151,93 +155,6 @@ def test_reads_a_bag_from_before_the_metadata_record_fix(tmp_path: Path) -> None
         assert [bytes(raw) for _, _, raw in reader.messages()] == expected
 
 
-# A Jazzy `ros2 bag record` bag as rosbag2 0.26 writes it (rosbag2_storage_mcap: no chunk
-# compression by default; serialized_metadata and metadata.yaml laid out by yaml-cpp), made
-# here with the mcap library's writer: the record at open (no message yet: start INT64_MAX)...
-RECORD_AT_OPEN = """version: 9
-storage_identifier: mcap
-duration:
-  nanoseconds: 0
-starting_time:
-  nanoseconds_since_epoch: 9223372036854775807
-message_count: 0
-topics_with_message_count:
-  []
-compression_format: ""
-compression_mode: ""
-relative_file_paths:
-  - rec_0.mcap
-files:
-  - path: rec_0.mcap
-    starting_time:
-      nanoseconds_since_epoch: 9223372036854775807
-    duration:
-      nanoseconds: 0
-    message_count: 0
-custom_data: ~
-ros_distro: jazzy"""
-CHATTER_QOS = """- history: keep_last
-  depth: 7
-  reliability: best_effort
-  durability: volatile
-  deadline:
-    sec: 9223372036
-    nsec: 854775807
-  lifespan:
-    sec: 9223372036
-    nsec: 854775807
-  liveliness: automatic
-  liveliness_lease_duration:
-    sec: 9223372036
-    nsec: 854775807
-  avoid_ros_namespace_conventions: false"""
-STRING_HASH = "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"  # REP-2016
-# ... and at close (the same document metadata.yaml holds under rosbag2_bagfile_information)
-RECORD_AT_CLOSE = f"""version: 9
-storage_identifier: mcap
-duration:
-  nanoseconds: 2000
-starting_time:
-  nanoseconds_since_epoch: {T0_NS}
-message_count: 3
-topics_with_message_count:
-  - topic_metadata:
-      name: /chatter
-      type: std_msgs/msg/String
-      serialization_format: cdr
-      offered_qos_profiles:
-        - history: keep_last
-          depth: 7
-          reliability: best_effort
-          durability: volatile
-          deadline:
-            sec: 9223372036
-            nsec: 854775807
-          lifespan:
-            sec: 9223372036
-            nsec: 854775807
-          liveliness: automatic
-          liveliness_lease_duration:
-            sec: 9223372036
-            nsec: 854775807
-          avoid_ros_namespace_conventions: false
-      type_description_hash: {STRING_HASH}
-    message_count: 3
-compression_format: ""
-compression_mode: ""
-relative_file_paths:
-  - rec_0.mcap
-files:
-  - path: rec_0.mcap
-    starting_time:
-      nanoseconds_since_epoch: {T0_NS}
-    duration:
-      nanoseconds: 2000
-    message_count: 3
-custom_data: ~
-ros_distro: jazzy"""
-
-
 def _ros2_style_bag(
     bag: Path, records: list[dict[str, str]], qos_text: str, metadata_yaml: str | None
 ) -> list[bytes]:
@@ -268,9 +185,11 @@ def _ros2_style_bag(
 
 
 def test_reads_a_bag_laid_out_like_jazzy_ros2_bag_record(tmp_path: Path) -> None:
+    """Made with the mcap library's writer as rosbag2_storage_mcap lays a file out (no chunk
+    compression by default, the rosbag2 record at open and at close)."""
     bag = tmp_path / "rec"
-    wrapped = "rosbag2_bagfile_information:\n" + "".join(
-        f"  {line}\n" for line in RECORD_AT_CLOSE.splitlines()
+    wrapped = "rosbag2_bagfile_information:\n" + "\n".join(
+        f"  {line}" for line in RECORD_AT_CLOSE.splitlines()
     )
     records = [{"serialized_metadata": RECORD_AT_OPEN}, {"serialized_metadata": RECORD_AT_CLOSE}]
     sent = _ros2_style_bag(bag, records, CHATTER_QOS, wrapped)
