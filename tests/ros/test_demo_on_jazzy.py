@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.ros.conftest import RosSession
+from tests.ros.conftest import REPO, RosSession
 
 
 @pytest.mark.timeout(300)
@@ -27,9 +27,12 @@ def test_demo_on_the_default_backend_and_ros2_bag_play_of_its_bag(
     assert lines[-2].startswith("bag: ") and lines[-1].startswith("plot: "), lines[-3:]
     bag = Path(lines[-2].removeprefix("bag: "))
     if not bag.is_absolute():
-        bag = Path.cwd() / bag
+        bag = REPO / bag  # relative to the demo's working directory
 
-    echo = ros.start("ros2", "topic", "echo", "--once", "/joint_states", "--no-daemon")
+    echo = ros.start(
+        "ros2", "topic", "echo", "--once", "/joint_states", "sensor_msgs/msg/JointState",
+        "--no-daemon",
+    )  # fmt: skip
     ros.until(lambda: _echo_subscribed(ros), 60, "ros2 topic echo's subscription")
     play = ros.run("ros2", "bag", "play", str(bag), timeout=120)
     assert play.returncode == 0 and "Failed to play" not in play.stderr, play.stderr
