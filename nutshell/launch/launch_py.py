@@ -11,7 +11,8 @@ generate that text from the scenario YAML when ``ros2 launch`` loads them
   sigterm_timeout, sigkill_timeout)`` (launch_ros passes the parameters in list order, so the
   inline dict wins as in ours); a ``module`` node runs its console script (`CONSOLE_SCRIPTS`),
   any other module ``python -m MODULE`` with the Python of ``ros2 launch``;
-- ``required`` -> ``on_exit=Shutdown(...)``; the scenario ``env`` -> ``SetEnvironmentVariable``;
+- ``required`` -> its exit (``OnProcessExit``) shuts the launch down, a failure unless the
+  exit code is 0; the scenario ``env`` -> ``SetEnvironmentVariable``;
 - the recorder's bag directory is computed when the launch starts (``unique_directory``: the
   scenario's output, else ``-2``, ``-3``, ...): every run records into a new directory, and the
   launch logs ``bag: DIR`` first;
@@ -30,9 +31,9 @@ generate that text from the scenario YAML when ``ros2 launch`` loads them
   ``timeout`` -> a failure after that many seconds.
 
 A failure (a goal or command that exits non-zero, a ``start_after`` or the wall timeout
-expiring, a ``node_exited`` node exiting non-zero) ends the launch at once with exit code 1: an
-exception is the only thing that makes ``ros2 launch`` exit non-zero (``nutshell launch`` runs on
-to the end and then exits 1, or 124 for the timeout).
+expiring, a required or ``node_exited`` node exiting non-zero) ends the launch at once with
+exit code 1: an exception is the only thing that makes ``ros2 launch`` exit non-zero
+(``nutshell launch`` runs on to the end and then exits 1, or 124 for the timeout).
 
 Not expressible and left as comments: ``kill``/``restart`` actions, the ``duration`` of a
 sim-clock scenario (``TimerAction`` counts wall time; the simulator's own ``duration``
@@ -208,9 +209,6 @@ def _node_call(spec: NodeSpec, scenario: Scenario) -> str:
     fields.append(("output", repr("screen")))
     fields.append(("sigterm_timeout", repr(f"{scenario.sigterm_timeout:g}")))
     fields.append(("sigkill_timeout", repr(f"{scenario.sigkill_timeout:g}")))
-    if spec.required:
-        reason = f"required node {spec.name} exited"
-        fields.append(("on_exit", f"Shutdown(reason={reason!r})"))
     body = "".join(f"{_INDENT * 2}{key}={value},\n" for key, value in fields)
     return f"Node(\n{body}{_INDENT})"
 
@@ -297,6 +295,13 @@ def scenario_to_launch_py(scenario: Scenario) -> str:
             f"*start_after({variable_name(spec)}, {variable_name(by_name[start.node])}, "
             f"{start.pattern.pattern!r}, {start.timeout!r}, {what!r})"
         )
+    for spec in nodes:
+        if spec.required:
+            reason = f"required node {spec.name} exited"
+            entries.append(
+                f"after_exit({variable_name(spec)}, [Shutdown(reason={reason!r})], "
+                f"{f'required node {spec.name}'!r})"
+            )
     printers = {spec.name: variable_name(spec) for spec in nodes}
     for action in scenario.actions:
         if action.kind == "goal":

@@ -204,6 +204,13 @@ def line_handlers(entities: list[Any], node: str) -> list[Any]:
     return [h for h in watchers if h.kwargs["target_action"].kwargs["name"] == node]
 
 
+def exit_handler(entities: list[Any], name: str) -> Any:
+    """The OnProcessExit handler of the process called ``name``."""
+    exits = handlers(entities, "OnProcessExit")
+    (handler,) = [h for h in exits if h.kwargs["target_action"].kwargs["name"] == name]
+    return handler
+
+
 def handler_of(entities: list[Any], kind: str, target: Any) -> Any:
     (handler,) = [h for h in handlers(entities, kind) if h.kwargs["target_action"] is target]
     return handler
@@ -262,13 +269,12 @@ def test_every_node_becomes_a_launch_ros_node(tmp_path: Path) -> None:
         str((tmp_path / "sim.yaml").resolve()),
         {"dt": 0.001, "robot": "arm7", "q0": [0.0, 0.9]},
     ]
-    assert sim["on_exit"] == "Shutdown(reason='required node sim_node exited')"
     assert (sim["output"], sim["sigterm_timeout"], sim["sigkill_timeout"]) == ("screen", "4", "2.5")
     controller = nodes["controller_node"]
     assert controller["namespace"] == "/arm"
     assert controller["remappings"] == [("/effort_command", "/arm/effort_command")]
     assert controller["additional_env"] == {"OMP_NUM_THREADS": "1"}
-    assert "on_exit" not in controller and "parameters" not in controller
+    assert "parameters" not in controller
     viewer = nodes["viewer"]
     assert (viewer["package"], viewer["executable"], viewer["arguments"]) == (
         "viewer_pkg", "view", ["-v"]
@@ -394,6 +400,21 @@ def test_goals_wait_until_their_receiver_publishes(
     assert goal.kwargs["cmd"][1:] == ["goal", "joint", "--positions", "0", "0.9"]
     (command,) = timers[3.0]
     assert command.kwargs["cmd"] == ["echo", "hello"]
+
+
+def test_a_required_node_ends_the_launch_and_fails_it_unless_it_exits_0(
+    tmp_path: Path, stand_in_launch: dict[str, type]
+) -> None:
+    entities = run_generated(scenario_to_launch_py(scenario_of(tmp_path)))
+    on_exit = exit_handler(entities, "sim_node").kwargs["on_exit"]
+    (shutdown,) = on_exit(Exited(0), Context())
+    assert shutdown.kwargs == {"reason": "required node sim_node exited"}
+    assert failure_message(on_exit(Exited(1), Context())) == (
+        "required node sim_node exited with code 1"
+    )
+    assert on_exit(Exited(-2), Context(is_shutdown=True)) is None  # stopped by the shutdown
+    exits = [h.kwargs["target_action"].kwargs["name"] for h in handlers(entities, "OnProcessExit")]
+    assert "controller_node" not in exits  # not required
 
 
 def test_exit_conditions_duration_and_timeout(
