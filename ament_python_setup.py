@@ -21,7 +21,7 @@ There is no ``develop`` command (`NoDevelopDistribution`): for ``colcon build
 --symlink-install`` colcon first links every first-level package into the build directory as
 ``<build>/<package_dir>/<package>`` (``colcon_core.task.python.build._symlinks_in_build``);
 for a package directory that holds its own setup.py that path is ``<build>/../<package>``, the
-build directory itself, which colcon deletes and replaces with a link to the source. Without
+build directory itself: colcon deletes it, then fails to link (FileNotFoundError). Without
 ``develop`` in ``setup.py --help-commands`` colcon installs the package as ``colcon build``
 does (a copy: rebuild after editing the sources).
 """
