@@ -64,9 +64,15 @@ def run_node(
             with _signals_request_shutdown():
                 node = node_factory()
         except startup_errors as exc:
+            if not rt.ok():
+                return 0  # stopped by a signal while it was being built
             if startup_logger is not None:
                 rt.get_logger(startup_logger).fatal(f"cannot start: {exc}")
             return startup_exit_code
+        except Exception:
+            if rt.ok():
+                raise
+            return 0  # rclpy: a signal shut the context down mid-build, every later call fails
         (spin or rt.spin)(node)
     except KeyboardInterrupt:
         pass
@@ -115,6 +121,8 @@ def set_up_or_refuse(
     try:
         setup()
     except errors as exc:
+        if not node.context.ok():
+            raise  # a signal shut ROS down during the set-up (rclpy): not a refusal
         node.get_logger().fatal(f"cannot start: {exc}")
         node.destroy_node()
         raise refusal(str(exc)) from exc

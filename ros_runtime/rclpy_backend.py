@@ -14,6 +14,8 @@ Only imported when ``NUTSHELL_BACKEND`` resolves to rclpy.
 
 from __future__ import annotations
 
+import signal
+from collections.abc import Callable
 from typing import Any
 
 import rcl_interfaces.msg  # type: ignore[import-not-found]
@@ -26,6 +28,7 @@ import rclpy.logging
 import rclpy.node
 import rclpy.parameter
 import rclpy.qos
+import rclpy.signals
 import rclpy.time
 import rclpy.utilities
 
@@ -85,18 +88,62 @@ def init(
     rclpy.init(args=args, context=context, domain_id=domain_id, **kw)
 
 
-def _quiet(call: Any) -> None:
+def init_deferring_signals(args: Any, on_stop: Callable[[], None]) -> None:
+    """rclpy.init without rclpy's own signal handlers: SIGINT and SIGTERM (whatever their
+    inherited disposition) call ``on_stop()`` instead, so the program stops its executor and
+    still has a valid context to finish its work before it shuts down (the recorder takes the
+    samples its readers hold; rclpy's handler would invalidate the context at once). A second
+    signal raises KeyboardInterrupt, as a second Ctrl-C does."""
+    discovery.configure()
+    rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    received: list[int] = []
+
+    def handler(signum: int, _frame: Any) -> None:
+        received.append(signum)
+        if len(received) > 1:
+            raise KeyboardInterrupt
+        on_stop()
+
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, handler)
+
+
+def take_and_dispatch(subscription: Any) -> int:
+    """Run ``subscription``'s callback on every sample its reader holds (as rclpy's executor
+    takes them); how many there were."""
+    taken = 0
+    with subscription.handle:
+        while (taken_message := subscription.handle.take_message(
+            subscription.msg_type, subscription.raw
+        )) is not None:
+            msg, info = taken_message
+            if subscription._callback_type is subscription.CallbackType.MessageOnly:
+                subscription.callback(msg)
+            else:
+                subscription.callback(msg, info)
+            taken += 1
+    return taken
+
+
+def _quiet(call: Any, context: Any) -> None:
+    """Run ``call`` (a spin); a signal's shutdown ends it quietly.
+
+    rclpy's signal handler shuts the contexts down at once, from its own thread: the callback
+    that runs at that moment then fails on the invalid context (``RCLError: ... context is
+    invalid``, an invalid wait set). Such an error, raised once the context is no longer ok,
+    is the shutdown itself, as on the dds backend, not a failure of the node."""
     try:
         call()
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
-    except rclpy.executors.ExternalShutdownException:
-        pass
+    except Exception:
+        if context.ok():
+            raise
 
 
 def spin(node: Any, executor: Any = None) -> None:
     """rclpy.spin that returns on SIGINT/SIGTERM."""
-    _quiet(lambda: rclpy.spin(node, executor=executor))
+    _quiet(lambda: rclpy.spin(node, executor=executor), node.context)
 
 
 def spin_once(node: Any, *, executor: Any = None, timeout_sec: float | None = None) -> None:
@@ -108,7 +155,7 @@ class SingleThreadedExecutor(rclpy.executors.SingleThreadedExecutor):  # type: i
     """rclpy's executor whose ``spin`` returns on SIGINT/SIGTERM."""
 
     def spin(self) -> None:
-        _quiet(super().spin)
+        _quiet(super().spin, self.context)
 
 
 def exports() -> dict[str, Any]:

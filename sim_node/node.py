@@ -325,10 +325,7 @@ class SimNode(rt.Node):
         self._timer.cancel()
         publishers: tuple[Any, ...] = (self._clock_pub, self._state_pub)
         for publisher in publishers:
-            try:
-                publisher.wait_for_all_acked(FINAL_ACK_TIMEOUT_S)
-            except TypeError:  # rclpy: a Duration
-                publisher.wait_for_all_acked(rt.Duration(seconds=FINAL_ACK_TIMEOUT_S))
+            publisher.wait_for_all_acked(rt.Duration(seconds=FINAL_ACK_TIMEOUT_S))
         self.get_logger().info(
             f"duration = {self.settings.duration:g} s reached (t = {t_ns} ns): stopping"
         )

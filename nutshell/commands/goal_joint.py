@@ -265,8 +265,7 @@ def _publish_and_wait(
                 2,
             )
     publisher.publish(goal_message(request, names))
-    if rt.BACKEND == "dds":
-        publisher.wait_for_all_acked(timeout_sec=2.0)
+    publisher.wait_for_all_acked(rt.Duration(seconds=2.0))  # both backends take a Duration
     times = "fastest" if request.times is None else f"times {request.times} s"
     profile = request.profile or "the node's profile"
     print(

@@ -149,8 +149,7 @@ def _publish_and_wait(rt: Any, args: argparse.Namespace, quat: list[float]) -> i
     o = msg.pose.orientation
     o.w, o.x, o.y, o.z = quat
     publisher.publish(msg)
-    if hasattr(publisher, "wait_for_all_acked") and rt.BACKEND == "dds":
-        publisher.wait_for_all_acked(timeout_sec=2.0)
+    publisher.wait_for_all_acked(rt.Duration(seconds=2.0))  # both backends take a Duration
     x, y, z = args.xyz
     w, qx, qy, qz = quat
     print(

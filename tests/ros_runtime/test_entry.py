@@ -118,10 +118,19 @@ class Refused(Exception):
     pass
 
 
+class _Context:
+    def __init__(self) -> None:
+        self.shut_down = False
+
+    def ok(self) -> bool:
+        return not self.shut_down
+
+
 class LoggingNode(Recorder):
     def __init__(self) -> None:
         super().__init__()
         self.logger = rt.get_logger("refusing_node")
+        self.context = _Context()
 
     def get_logger(self) -> Any:
         return self.logger
@@ -154,3 +163,20 @@ def test_set_up_or_refuse_logs_fatal_destroys_and_raises_the_refusal(
     with pytest.raises(KeyError):
         set_up_or_refuse(node, bug, (ValueError,), Refused)
     assert node.destroyed == 1  # other errors pass through untouched
+
+
+def test_set_up_or_refuse_is_no_refusal_once_a_signal_shut_ros_down(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # rclpy: SIGINT invalidates the context, and the set-up's next call fails on it
+    from ros_runtime.entry import set_up_or_refuse
+
+    node = LoggingNode()
+    node.context.shut_down = True
+
+    def failing() -> None:
+        raise ValueError("publisher's context is invalid")
+
+    with pytest.raises(ValueError, match="context is invalid"):
+        set_up_or_refuse(node, failing, (ValueError,), Refused)
+    assert "cannot start" not in capsys.readouterr().err
