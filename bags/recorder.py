@@ -23,7 +23,8 @@ from __future__ import annotations
 import argparse
 import re
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from bags.errors import BagError
@@ -170,13 +171,16 @@ class BagRecorder:
 
         A stop (SIGINT, SIGTERM, ``--duration``) ends the executor between two takes: samples
         that DDS has received (and acknowledged to their reliable writers) would otherwise be
-        lost. The dds backend's subscriptions take them here; on rclpy there is no such call
-        and nothing is drained. Returns how many samples were taken.
+        lost. They are taken here, on either backend (on rclpy the recorder keeps its context
+        valid until then, see `record`). Returns how many samples were taken.
         """
         taken = 0
         for sub in self.subscriptions.values():
             take = getattr(sub, "take_and_dispatch", None)
-            if take is None:
+            if take is None:  # rclpy
+                from ros_runtime.rclpy_backend import take_and_dispatch
+
+                taken += take_and_dispatch(sub)
                 continue
             while (count := take()) > 0:
                 taken += count
@@ -201,6 +205,35 @@ def build_parser(prog: str = "bag_recorder") -> argparse.ArgumentParser:
     return p
 
 
+def _init_for_recording(ros_args: list[str] | None) -> tuple[Any, Callable[[], None]]:
+    """``init`` for the recorder; its executor and the function that stops it.
+
+    On rclpy a signal only sets the stop (rclpy's own handler would invalidate the context at
+    once, and the samples the readers hold could no longer be taken); the context is shut
+    down after the bag is finished."""
+    import ros_runtime as rt
+
+    if rt.BACKEND != "rclpy":
+        rt.init(args=ros_args)
+        executor: Any = rt.SingleThreadedExecutor()
+
+        def shut_down() -> None:
+            executor.shutdown(timeout_sec=0.0)
+
+        return executor, shut_down
+    from ros_runtime.rclpy_backend import init_deferring_signals
+
+    stopped = threading.Event()
+    init_deferring_signals(ros_args, stopped.set)
+
+    class _StoppableExecutor(rt.SingleThreadedExecutor):
+        def spin(self) -> None:
+            while not stopped.is_set() and rt.ok():
+                self.spin_once(timeout_sec=POLL_PERIOD)
+
+    return _StoppableExecutor(), stopped.set
+
+
 def record(args: argparse.Namespace, ros_args: Sequence[str] | None = None) -> int:
     """Run the recorder until SIGINT/SIGTERM (or ``--duration``); returns the exit code."""
     import ros_runtime as rt
@@ -216,16 +249,19 @@ def record(args: argparse.Namespace, ros_args: Sequence[str] | None = None) -> i
     recorder = None
     try:
         # the runtime turns SIGINT / SIGTERM into a shutdown request: the loop ends, we finish
-        rt.init(args=list(ros_args) if ros_args is not None else None)
+        executor, stop = _init_for_recording(list(ros_args) if ros_args is not None else None)
         node = rt.Node("bag_recorder")
         recorder = BagRecorder(node, sink, args.topics, all_topics=args.all, exclude=args.exclude)
-        executor = rt.SingleThreadedExecutor()
         executor.add_node(node)
         if args.duration is not None:
-            node.create_timer(args.duration, lambda: executor.shutdown())
+            node.create_timer(args.duration, stop)
         executor.spin()  # drains every subscription; returns on SIGINT, SIGTERM or shutdown
     except KeyboardInterrupt:
         pass
+    except Exception:
+        if rt.ok():
+            raise
+        # rclpy: a signal shut the context down while the recorder was being set up
     finally:
         if recorder is not None:
             recorder.close()

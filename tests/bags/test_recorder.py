@@ -31,8 +31,13 @@ pytestmark = [pytest.mark.dds, pytest.mark.timeout(120)]
 REPO = Path(__file__).resolve().parents[2]
 
 
+def _pythonpath() -> str:
+    """The repository first, then the caller's path (a sourced ROS 2 puts rclpy there)."""
+    return os.pathsep.join(p for p in (str(REPO), os.environ.get("PYTHONPATH", "")) if p)
+
+
 def _start(bag: Path, *args: str) -> subprocess.Popen[str]:
-    env = dict(os.environ, PYTHONPATH=str(REPO))
+    env = dict(os.environ, PYTHONPATH=_pythonpath())
     return subprocess.Popen(
         [sys.executable, "-m", "bags.recorder", "-o", str(bag), *args],
         stdout=subprocess.PIPE,
@@ -149,7 +154,9 @@ def test_all_topics_including_later_ones_and_exclude(tmp_path: Path, rt_node: An
     _stop(proc, signal.SIGINT)
     assert proc.returncode == 0
     with BagReader(bag) as r:
-        assert {m.topic for m in r.messages()} == {"/first", "/later"}
+        # an rclpy recorder logs to /rosout itself, and records it as ros2 bag record -a does
+        recorded = {m.topic for m in r.messages()} - {"/rosout"}
+        assert recorded == {"/first", "/later"}
         assert "/debug/noise" not in r.topics
 
 
@@ -196,7 +203,7 @@ def test_nutshell_bag_record_on_sim_time(tmp_path: Path, rt_node: Any) -> None:
 
     node: Any = rt_node
     bag = tmp_path / "sim"
-    env = dict(os.environ, PYTHONPATH=str(REPO))
+    env = dict(os.environ, PYTHONPATH=_pythonpath())
     proc = subprocess.Popen(
         [sys.executable, "-m", "nutshell", "bag", "record", "-o", str(bag), "/joint_states",
          "--use-sim-time", "--duration", "4"],
