@@ -94,7 +94,7 @@ test-ros: $(STAMP)
 	bash -c 'source "$(ROS_SETUP)" && \
 	  export NUTSHELL_TEST_ROS=1 NUTSHELL_BACKEND=rclpy RMW_IMPLEMENTATION=rmw_cyclonedds_cpp \
 	         ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST CYCLONEDDS_URI='"'"'$(LOOPBACK_URI)'"'"' && \
-	  $(BIN)/pytest -p no:cacheprovider -rs $(ROS_TESTS)'
+	  $(BIN)/pytest -p no:cacheprovider -rfEs $(ROS_TESTS)'
 
 # The main job: every node as its own process on a local (loopback) DDS domain,
 # a pose goal, a recorded bag, a metrics summary and a plot under runs/.

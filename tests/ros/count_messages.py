@@ -14,7 +14,6 @@ from typing import Any
 import rclpy
 import rclpy.executors
 import rclpy.qos
-
 from rosidl_runtime_py.utilities import get_message
 
 

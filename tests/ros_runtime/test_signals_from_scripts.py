@@ -8,6 +8,7 @@ whatever the inherited disposition, and so must we: every node and the recorder,
 from __future__ import annotations
 
 import os
+import selectors
 import signal
 import subprocess
 import sys
@@ -38,16 +39,21 @@ echo "rc $?"
 
 
 def _read_line(proc: subprocess.Popen[str], prefix: str, timeout: float) -> str:
+    """The rest of the script's first output line starting with ``prefix`` (AssertionError
+    after ``timeout`` [s])."""
     assert proc.stdout is not None
     deadline = time.monotonic() + timeout
-    os.set_blocking(proc.stdout.fileno(), True)
-    while time.monotonic() < deadline:
-        line = proc.stdout.readline()
-        if not line:
-            break
-        if line.startswith(prefix):
-            return line[len(prefix) :].strip()
-    raise AssertionError(f"the script printed no {prefix!r} line")
+    with selectors.DefaultSelector() as selector:
+        selector.register(proc.stdout, selectors.EVENT_READ)
+        while (remaining := deadline - time.monotonic()) > 0:
+            if not selector.select(remaining):
+                continue
+            line = proc.stdout.readline()
+            if not line:
+                break
+            if line.startswith(prefix):
+                return line[len(prefix) :].strip()
+    raise AssertionError(f"the script printed no {prefix!r} line within {timeout} s")
 
 
 def _ignored_sigint_in_background_job() -> bool:
