@@ -64,3 +64,11 @@ class BackendError(RosRuntimeError):
 
 class TransportError(RosRuntimeError):
     """The DDS layer refused an operation (write, take, entity creation)."""
+
+
+class UnknownInterfaceTypeError(UnknownMessageTypeError):
+    """A service or action type name is not one of ros_runtime's interface definitions."""
+
+
+class InterfaceDefinitionError(RosRuntimeError):
+    """A .srv / .action data file of ros_runtime does not have the sections its kind needs."""

@@ -1,5 +1,10 @@
 """ROS 2 Jazzy message classes, generated on first use from the rosbags typestore ``ROS2_JAZZY``.
 
+The typestore also holds the messages of the services and actions in
+``ros_runtime.interface_defs`` (``rcl_interfaces/srv/GetParameters_Request``,
+``control_msgs/action/FollowJointTrajectory_Goal``, ...; DDS names
+``pkg::srv::dds_::Name_Request_``).
+
 Every class is a cyclonedds-python ``IdlStruct`` dataclass with the DDS type name
 ``pkg::msg::dds_::Name_`` (final extensibility, no keys, explicit IDL widths), so it can be used
 directly as a DDS topic type, and it behaves like an rclpy message:
@@ -25,9 +30,9 @@ Value representation (what ``ros_runtime.cdr.decode`` produces and ``encode`` ac
 These are also what the binding's own ``IdlStruct.serialize`` accepts (it refuses numpy arrays in
 sequences), so a decoded message can be written through either path.
 
-rosbags does not carry the default values written in the .msg files; the only non-zero one in
-the Jazzy interfaces we generate is ``geometry_msgs/Quaternion.w = 1`` (as in rclpy), applied
-from ``_MSG_DEFAULTS`` below.
+rosbags does not carry the default values written in the .msg files; the only non-zero ones in
+the Jazzy interfaces we generate are ``geometry_msgs/Quaternion.w = 1`` (as in rclpy) and
+``GetTypeDescription_Request.include_type_sources = true``, applied from ``_MSG_DEFAULTS`` below.
 """
 
 from __future__ import annotations
@@ -47,6 +52,7 @@ from cyclonedds.idl import IdlStruct
 from cyclonedds.idl import types as idl
 
 from ros_runtime.errors import UnknownMessageTypeError
+from ros_runtime.interface_defs import register_interfaces
 
 # The binding's generic IDL constructors (typed as plain classes, indexed at run time).
 _idl_array: Any = idl.array
@@ -77,6 +83,7 @@ BYTE_TYPES = frozenset({"byte", "char", "uint8"})
 # Non-zero default values of the .msg files (rosbags drops them).
 _MSG_DEFAULTS: dict[tuple[str, str], object] = {
     ("geometry_msgs/msg/Quaternion", "w"): 1.0,
+    ("type_description_interfaces/srv/GetTypeDescription_Request", "include_type_sources"): True,
 }
 
 
@@ -113,10 +120,13 @@ _classes: dict[str, type[Any]] = {}
 
 @functools.cache
 def typestore() -> Any:
-    """The rosbags ROS 2 Jazzy typestore (loaded once)."""
+    """The rosbags ROS 2 Jazzy typestore (loaded once, our own instance) with the service and
+    action types of ``ros_runtime.interface_defs`` registered."""
     from rosbags.typesys import Stores, get_typestore
 
-    return get_typestore(Stores.ROS2_JAZZY)
+    store = get_typestore(Stores.ROS2_JAZZY)  # a new instance on every call
+    register_interfaces(store)
+    return store
 
 
 def normalize_type_name(type_name: str) -> str:

@@ -6,6 +6,13 @@ sorted by type_name]}`` where each type is ``{"type_name", "fields": [{"name", "
 {"type_id", "capacity", "string_capacity", "nested_type_name"}}]}`` (no default values),
 serialised by ``json.dumps`` with separators ``(", ", ": ")`` and key order as written.
 
+A service or action is described the same way, as a type whose fields are its messages and
+services (rosidl_generator_type_description): a service ``pkg/srv/Name`` has ``request_message``,
+``response_message``, ``event_message`` (``Name_Request``, ``Name_Response``, ``Name_Event``), an
+action ``goal``, ``result``, ``feedback``, ``send_goal_service``, ``get_result_service``,
+``feedback_message``; its referenced types are every type reachable from them, services
+included, sorted by name (``ros_runtime.interface_defs.composite_members``).
+
 The hash is computed from the IDL that rosidl_adapter makes from the .msg file, in which msg
 ``char`` is ``uint8`` (type id 3). rosbags 0.11.9 ``hash_rihs01`` uses the id of IDL ``char``
 (13) instead, so for the Jazzy types containing ``char`` (``rmw_dds_common/msg/Gid`` and its
@@ -21,6 +28,7 @@ import hashlib
 import json
 from typing import Any
 
+from ros_runtime.interface_defs import composite_members
 from ros_runtime.messages import FieldSpec, message_fields, normalize_type_name
 
 # type_description_interfaces/msg/FieldType ids of the primitives (msg char is IDL uint8).
@@ -70,13 +78,21 @@ def _field_type(spec: FieldSpec) -> dict[str, Any]:
     }
 
 
+def _fields(type_name: str) -> tuple[FieldSpec, ...]:
+    """The fields of a message, or the members of a service or action (nested, no container)."""
+    members = composite_members(type_name)
+    if members is None:
+        return message_fields(type_name)
+    return tuple(FieldSpec(name, name, "", nested, 0, "", 0) for name, nested in members)
+
+
 def individual_type_description(type_name: str) -> dict[str, Any]:
     """The ``IndividualTypeDescription`` of one type (as a JSON-ready dict)."""
     name = normalize_type_name(type_name)
     return {
         "type_name": name,
         "fields": [
-            {"name": spec.ros_name, "type": _field_type(spec)} for spec in message_fields(name)
+            {"name": spec.ros_name, "type": _field_type(spec)} for spec in _fields(name)
         ],
     }
 
@@ -86,7 +102,7 @@ def referenced_types(type_name: str) -> list[str]:
     seen: set[str] = set()
     stack = [normalize_type_name(type_name)]
     while stack:
-        for spec in message_fields(stack.pop()):
+        for spec in _fields(stack.pop()):
             if spec.nested and spec.nested not in seen:
                 seen.add(spec.nested)
                 stack.append(spec.nested)
@@ -106,6 +122,7 @@ def type_description(type_name: str) -> dict[str, Any]:
 
 @functools.cache
 def type_hash(type_name: str) -> str:
-    """``RIHS01_<64 lowercase hex>`` of a Jazzy message type (``sensor_msgs/msg/JointState``)."""
+    """``RIHS01_<64 lowercase hex>`` of a Jazzy message, service or action type
+    (``sensor_msgs/msg/JointState``, ``rcl_interfaces/srv/GetParameters``)."""
     text = json.dumps(type_description(type_name), separators=(", ", ": "), sort_keys=False)
     return "RIHS01_" + hashlib.sha256(text.encode("utf-8")).hexdigest()
