@@ -237,6 +237,7 @@ def _init_for_recording(ros_args: list[str] | None) -> tuple[Any, Callable[[], N
 def record(args: argparse.Namespace, ros_args: Sequence[str] | None = None) -> int:
     """Run the recorder until SIGINT/SIGTERM (or ``--duration``); returns the exit code."""
     import ros_runtime as rt
+    from ros_runtime.entry import startup_phase
 
     writer = BagWriter(
         args.output,
@@ -250,8 +251,11 @@ def record(args: argparse.Namespace, ros_args: Sequence[str] | None = None) -> i
     try:
         # the runtime turns SIGINT / SIGTERM into a shutdown request: the loop ends, we finish
         executor, stop = _init_for_recording(list(ros_args) if ros_args is not None else None)
-        node = rt.Node("bag_recorder")
-        recorder = BagRecorder(node, sink, args.topics, all_topics=args.all, exclude=args.exclude)
+        with startup_phase():  # a signal meanwhile stops the recorder once it is built
+            node = rt.Node("bag_recorder")
+            recorder = BagRecorder(
+                node, sink, args.topics, all_topics=args.all, exclude=args.exclude
+            )
         executor.add_node(node)
         if args.duration is not None:
             node.create_timer(args.duration, stop)

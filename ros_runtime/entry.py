@@ -33,7 +33,7 @@ import contextlib
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, TypeVar
 
-__all__ = ["declare_parameter_values", "run_node", "set_up_or_refuse"]
+__all__ = ["declare_parameter_values", "run_node", "set_up_or_refuse", "startup_phase"]
 
 N = TypeVar("N")
 
@@ -61,7 +61,7 @@ def run_node(
     node: Any = None
     try:
         try:
-            with _signals_request_shutdown():
+            with startup_phase():
                 node = node_factory()
         except startup_errors as exc:
             if not rt.ok():
@@ -83,9 +83,10 @@ def run_node(
     return 0
 
 
-def _signals_request_shutdown() -> contextlib.AbstractContextManager[Any]:
-    """While a node is built, SIGINT/SIGTERM only request the shutdown (``spin`` then returns
-    at once), as for an rclpy node started with SIGINT ignored. A KeyboardInterrupt raised
+def startup_phase() -> contextlib.AbstractContextManager[Any]:
+    """``with startup_phase(): node = MyNode()``: while a node is built, SIGINT/SIGTERM only
+    request the shutdown (``spin`` then returns at once), as for an rclpy node started with
+    SIGINT ignored. A KeyboardInterrupt raised
     there could surface inside an ``exec`` (dataclass creation at import time), after which
     CPython 3.11 ends the process by SIGINT (exit 130) although ``run_node`` caught it."""
     import ros_runtime as rt
