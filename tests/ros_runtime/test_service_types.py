@@ -382,7 +382,10 @@ def test_get_parameters_cdr_equals_rclpy_and_rosbags(which: str) -> None:
 def test_data_files_ship_as_package_data() -> None:
     """The .srv/.action/.msg files are in packages setuptools finds, matched by its globs."""
     import tomllib
-    from setuptools import find_namespace_packages  # type: ignore[import-untyped]
+
+    # a Python 3.12 venv has no setuptools (the 3.11 run checks this)
+    setuptools = pytest.importorskip("setuptools", reason="setuptools is not installed")
+    find_namespace_packages = setuptools.find_namespace_packages
 
     repo = Path(__file__).resolve().parents[2]
     pyproject = tomllib.loads((repo / "pyproject.toml").read_text(encoding="utf-8"))
