@@ -94,8 +94,7 @@ def init_deferring_signals(args: Any, on_stop: Callable[[], None]) -> None:
     still has a valid context to finish its work before it shuts down (the recorder takes the
     samples its readers hold; rclpy's handler would invalidate the context at once). A second
     signal raises KeyboardInterrupt, as a second Ctrl-C does."""
-    discovery.configure()
-    rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     received: list[int] = []
 
     def handler(signum: int, _frame: Any) -> None:
