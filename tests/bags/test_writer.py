@@ -26,29 +26,11 @@ from tests.bags.synthetic import (
     string_msg,
     write_joint_state_bag,
 )
+from tests.bags.test_metadata import BAG_METADATA_KEYS, TOPIC_METADATA_KEYS
 
-# Every key rosbag2's yaml.hpp requires in metadata version 9 (ROS2_WIRE.md section 5 example).
-REQUIRED_KEYS = {
-    "version",
-    "storage_identifier",
-    "duration",
-    "starting_time",
-    "message_count",
-    "topics_with_message_count",
-    "compression_format",
-    "compression_mode",
-    "relative_file_paths",
-    "files",
-    "custom_data",
-    "ros_distro",
-}
-TOPIC_KEYS = {
-    "name",
-    "type",
-    "serialization_format",
-    "offered_qos_profiles",
-    "type_description_hash",
-}
+# every key rosbag2's yaml.hpp requires in metadata version 9, as test_metadata lists them
+REQUIRED_KEYS = set(BAG_METADATA_KEYS)
+TOPIC_KEYS = set(TOPIC_METADATA_KEYS)
 
 
 def _mixed_bag(path: Path, compression: str) -> list[tuple[str, bytes, int, int]]:
