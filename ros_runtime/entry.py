@@ -86,9 +86,9 @@ def run_node(
 def startup_phase() -> contextlib.AbstractContextManager[Any]:
     """``with startup_phase(): node = MyNode()``: while a node is built, SIGINT/SIGTERM only
     request the shutdown (``spin`` then returns at once), as for an rclpy node started with
-    SIGINT ignored. A KeyboardInterrupt raised
-    there could surface inside an ``exec`` (dataclass creation at import time), after which
-    CPython 3.11 ends the process by SIGINT (exit 130) although ``run_node`` caught it."""
+    SIGINT ignored. A KeyboardInterrupt raised there could surface inside an ``exec``
+    (dataclass creation at import time), after which CPython 3.11 ends the process by SIGINT
+    (exit 130) although ``run_node`` caught it."""
     import ros_runtime as rt
 
     if rt.BACKEND != "dds":
